@@ -1,0 +1,581 @@
+/* OpenEXR float-plane writer and reader on top of the OpenEXRCore C API. */
+#include "exr_writer.h"
+
+#include <openexr.h>
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---------------------------------------------------------------- error reporting */
+
+/* The library reports details through a callback. Calling back into the context from inside it
+ * can deadlock (the context lock may be held), so the first message of each operation is kept in
+ * thread-local storage instead of being looked up through the context's user data. */
+static _Thread_local char library_message[512];
+
+static void flatten_to_one_line(char *text)
+{
+    for (char *c = text; *c != '\0'; ++c) {
+        if (*c == '\n' || *c == '\r')
+            *c = ' ';
+    }
+    size_t length = strlen(text);
+    while (length > 0 && text[length - 1] == ' ')
+        text[--length] = '\0';
+}
+
+static void capture_library_message(exr_const_context_t ctxt, exr_result_t code,
+                                    const char *message)
+{
+    (void)ctxt;
+    (void)code;
+    /* The first message names the root cause; later ones are consequences. */
+    if (library_message[0] != '\0' || message == NULL)
+        return;
+    snprintf(library_message, sizeof library_message, "%s", message);
+    flatten_to_one_line(library_message);
+}
+
+static void forget_library_message(void)
+{
+    library_message[0] = '\0';
+}
+
+static const char *library_detail(exr_result_t result)
+{
+    return library_message[0] != '\0' ? library_message : exr_get_default_error_message(result);
+}
+
+static void set_error(char *error, size_t error_size, const char *format, ...)
+{
+    if (error == NULL || error_size == 0)
+        return;
+    va_list arguments;
+    va_start(arguments, format);
+    vsnprintf(error, error_size, format, arguments);
+    va_end(arguments);
+    flatten_to_one_line(error);
+}
+
+/* A context setup that routes every library message to capture_library_message, so that the
+ * library never prints to stderr itself. */
+static exr_context_initializer_t quiet_initializer(void)
+{
+    exr_context_initializer_t initializer = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    initializer.error_handler_fn = capture_library_message;
+    return initializer;
+}
+
+/* ---------------------------------------------------------------- argument validation */
+
+/* Each check writes its reason into `reason` and returns -1 when the argument is unusable. */
+
+static int check_name(const char *what, const char *name, char *reason, size_t reason_size)
+{
+    if (name == NULL || name[0] == '\0') {
+        snprintf(reason, reason_size, "%s name is empty", what);
+        return -1;
+    }
+    if (strlen(name) > EXR_WRITER_MAX_NAME_LENGTH) {
+        snprintf(reason, reason_size, "%s name '%s' is longer than %d characters", what, name,
+                 EXR_WRITER_MAX_NAME_LENGTH);
+        return -1;
+    }
+    return 0;
+}
+
+static int check_channels(const struct exr_channel *channels, int channel_count, char *reason,
+                          size_t reason_size)
+{
+    if (channels == NULL || channel_count <= 0 || channel_count > INT16_MAX) {
+        snprintf(reason, reason_size, "channel count %d is not between 1 and %d", channel_count,
+                 INT16_MAX);
+        return -1;
+    }
+    for (int i = 0; i < channel_count; ++i) {
+        if (check_name("channel", channels[i].name, reason, reason_size) != 0)
+            return -1;
+        if (channels[i].pixels == NULL) {
+            snprintf(reason, reason_size, "channel '%s' has no pixels", channels[i].name);
+            return -1;
+        }
+        for (int j = 0; j < i; ++j) {
+            if (strcmp(channels[i].name, channels[j].name) == 0) {
+                snprintf(reason, reason_size, "channel name '%s' is used twice", channels[i].name);
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
+static exr_attribute_type_t library_type_of(enum exr_attribute_kind kind)
+{
+    switch (kind) {
+    case EXR_ATTRIBUTE_STRING:
+        return EXR_ATTR_STRING;
+    case EXR_ATTRIBUTE_DOUBLE:
+        return EXR_ATTR_DOUBLE;
+    case EXR_ATTRIBUTE_INT:
+        return EXR_ATTR_INT;
+    }
+    return EXR_ATTR_UNKNOWN;
+}
+
+static int check_attributes(const struct exr_attribute *attributes, int attribute_count,
+                            char *reason, size_t reason_size)
+{
+    if (attribute_count < 0 || (attribute_count > 0 && attributes == NULL)) {
+        snprintf(reason, reason_size, "attribute list is missing");
+        return -1;
+    }
+    for (int i = 0; i < attribute_count; ++i) {
+        const struct exr_attribute *attribute = &attributes[i];
+        if (check_name("attribute", attribute->name, reason, reason_size) != 0)
+            return -1;
+        if (library_type_of(attribute->kind) == EXR_ATTR_UNKNOWN) {
+            snprintf(reason, reason_size, "attribute '%s' has unknown kind %d", attribute->name,
+                     (int)attribute->kind);
+            return -1;
+        }
+        if (attribute->kind == EXR_ATTRIBUTE_STRING && attribute->string_value == NULL) {
+            snprintf(reason, reason_size, "string attribute '%s' has no value", attribute->name);
+            return -1;
+        }
+        for (int j = 0; j < i; ++j) {
+            if (strcmp(attribute->name, attributes[j].name) == 0) {
+                snprintf(reason, reason_size, "attribute name '%s' is used twice", attribute->name);
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- writing */
+
+static exr_result_t set_attribute(exr_context_t ctxt, int part, const struct exr_attribute *a)
+{
+    switch (a->kind) {
+    case EXR_ATTRIBUTE_STRING:
+        return exr_attr_set_string(ctxt, part, a->name, a->string_value);
+    case EXR_ATTRIBUTE_DOUBLE:
+        return exr_attr_set_double(ctxt, part, a->name, a->double_value);
+    case EXR_ATTRIBUTE_INT:
+        return exr_attr_set_int(ctxt, part, a->name, a->int_value);
+    }
+    return EXR_ERR_INVALID_ARGUMENT; /* unreachable: check_attributes rejects unknown kinds */
+}
+
+/* Everything in the header must be defined before exr_write_header freezes it. */
+static exr_result_t define_header(exr_context_t ctxt, int *part, int width, int height,
+                                  const struct exr_channel *channels, int channel_count,
+                                  const struct exr_attribute *attributes, int attribute_count)
+{
+    /* No part name: a single-part file needs none, and it would add a "name" attribute. */
+    exr_result_t result = exr_add_part(ctxt, NULL, EXR_STORAGE_SCANLINE, part);
+    if (result == EXR_ERR_SUCCESS)
+        result =
+            exr_initialize_required_attr_simple(ctxt, *part, width, height, EXR_COMPRESSION_ZIP);
+    for (int i = 0; i < channel_count && result == EXR_ERR_SUCCESS; ++i)
+        result = exr_add_channel(ctxt, *part, channels[i].name, EXR_PIXEL_FLOAT,
+                                 EXR_PERCEPTUALLY_LINEAR, 1, 1);
+    for (int i = 0; i < attribute_count && result == EXR_ERR_SUCCESS; ++i)
+        result = set_attribute(ctxt, *part, &attributes[i]);
+    return result;
+}
+
+static const float *find_pixels(const struct exr_channel *channels, int channel_count,
+                                const char *name)
+{
+    for (int i = 0; i < channel_count; ++i) {
+        if (strcmp(channels[i].name, name) == 0)
+            return channels[i].pixels;
+    }
+    return NULL;
+}
+
+/* The library keeps channels sorted by name, so the pipeline's channel order is not ours. */
+static exr_result_t point_pipeline_at_pixels(exr_encode_pipeline_t *pipeline, int width,
+                                             const struct exr_channel *channels, int channel_count)
+{
+    size_t first_value = (size_t)pipeline->chunk.start_y * (size_t)width;
+    for (int i = 0; i < pipeline->channel_count; ++i) {
+        exr_coding_channel_info_t *out = &pipeline->channels[i];
+        const float *pixels = find_pixels(channels, channel_count, out->channel_name);
+        if (pixels == NULL) {
+            snprintf(library_message, sizeof library_message,
+                     "library asked for unknown channel '%s'", out->channel_name);
+            return EXR_ERR_INCORRECT_CHUNK;
+        }
+        out->user_bytes_per_element = sizeof(float);
+        out->user_data_type = EXR_PIXEL_FLOAT;
+        out->user_pixel_stride = sizeof(float);
+        out->user_line_stride = (int32_t)(sizeof(float) * (size_t)width);
+        out->encode_from_ptr = (const uint8_t *)(pixels + first_value);
+    }
+    return EXR_ERR_SUCCESS;
+}
+
+static exr_result_t write_chunks(exr_context_t ctxt, int part, int width, int height,
+                                 const struct exr_channel *channels, int channel_count)
+{
+    int32_t lines_per_chunk = 0;
+    exr_result_t result = exr_get_scanlines_per_chunk(ctxt, part, &lines_per_chunk);
+    if (result != EXR_ERR_SUCCESS)
+        return result;
+
+    exr_encode_pipeline_t pipeline = EXR_ENCODE_PIPELINE_INITIALIZER;
+    int pipeline_ready = 0;
+    for (int y = 0; y < height && result == EXR_ERR_SUCCESS; y += lines_per_chunk) {
+        exr_chunk_info_t chunk;
+        result = exr_write_scanline_chunk_info(ctxt, part, y, &chunk);
+        if (result != EXR_ERR_SUCCESS)
+            break;
+        if (pipeline_ready) {
+            result = exr_encoding_update(ctxt, part, &chunk, &pipeline);
+        } else {
+            result = exr_encoding_initialize(ctxt, part, &chunk, &pipeline);
+            pipeline_ready = result == EXR_ERR_SUCCESS;
+        }
+        if (result == EXR_ERR_SUCCESS)
+            result = point_pipeline_at_pixels(&pipeline, width, channels, channel_count);
+        if (result == EXR_ERR_SUCCESS)
+            result = exr_encoding_choose_default_routines(ctxt, part, &pipeline);
+        if (result == EXR_ERR_SUCCESS)
+            result = exr_encoding_run(ctxt, part, &pipeline);
+    }
+    if (pipeline_ready)
+        exr_encoding_destroy(ctxt, &pipeline);
+    return result;
+}
+
+/* When exr_start_write cannot open `path` it unlinks it anyway, which would delete an existing
+ * file that is merely read-only. Opening it first without truncating keeps such failures away from
+ * the library and reports the system's reason directly. */
+static int check_path_writable(const char *path, char *reason, size_t reason_size)
+{
+    errno = 0;
+    FILE *file = fopen(path, "ab");
+    if (file == NULL) {
+        snprintf(reason, reason_size, "%s", errno != 0 ? strerror(errno) : "cannot open");
+        return -1;
+    }
+    fclose(file);
+    return 0;
+}
+
+int exr_write_planes(const char *path, int width, int height, const struct exr_channel *channels,
+                     int channel_count, const struct exr_attribute *attributes, int attribute_count,
+                     char *error, size_t error_size)
+{
+    char reason[256] = "";
+    if (path == NULL || path[0] == '\0') {
+        set_error(error, error_size, "cannot write EXR file: no path given");
+        return -1;
+    }
+    if (width <= 0 || height <= 0)
+        snprintf(reason, sizeof reason, "image size %dx%d is not positive", width, height);
+    if (reason[0] != '\0' || check_channels(channels, channel_count, reason, sizeof reason) != 0 ||
+        check_attributes(attributes, attribute_count, reason, sizeof reason) != 0 ||
+        check_path_writable(path, reason, sizeof reason) != 0) {
+        set_error(error, error_size, "cannot write %s: %s", path, reason);
+        return -1;
+    }
+
+    forget_library_message();
+    exr_context_initializer_t initializer = quiet_initializer();
+    exr_context_t ctxt = NULL;
+    exr_result_t result = exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &initializer);
+    if (result != EXR_ERR_SUCCESS) {
+        set_error(error, error_size, "cannot write %s: %s", path, library_detail(result));
+        remove(path);
+        return -1;
+    }
+
+    int part = 0;
+    result = define_header(ctxt, &part, width, height, channels, channel_count, attributes,
+                           attribute_count);
+    if (result == EXR_ERR_SUCCESS)
+        result = exr_write_header(ctxt);
+    if (result == EXR_ERR_SUCCESS)
+        result = write_chunks(ctxt, part, width, height, channels, channel_count);
+    if (result != EXR_ERR_SUCCESS) {
+        set_error(error, error_size, "cannot write %s: %s", path, library_detail(result));
+        exr_finish(&ctxt);
+        /* exr_finish unlinks an unfinished file, but not one whose last chunk went out before
+         * the chunk offset table failed to write: the library already counts that as finished. */
+        remove(path);
+        return -1;
+    }
+
+    /* The offset table went out with the last chunk; exr_finish closes the file. */
+    result = exr_finish(&ctxt);
+    if (result != EXR_ERR_SUCCESS) {
+        set_error(error, error_size, "cannot write %s: %s", path, library_detail(result));
+        remove(path);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- reading */
+
+static int open_for_reading(const char *path, exr_context_t *ctxt, char *error, size_t error_size)
+{
+    forget_library_message();
+    if (path == NULL || path[0] == '\0') {
+        set_error(error, error_size, "cannot read EXR file: no path given");
+        return -1;
+    }
+    exr_context_initializer_t initializer = quiet_initializer();
+    exr_result_t result = exr_start_read(ctxt, path, &initializer);
+    if (result != EXR_ERR_SUCCESS) {
+        set_error(error, error_size, "cannot read %s: %s", path, library_detail(result));
+        *ctxt = NULL;
+        return -1;
+    }
+    return 0;
+}
+
+static int check_readable_layout(exr_const_context_t ctxt, const char *path,
+                                 const exr_attr_chlist_t *channel_list, char *error,
+                                 size_t error_size)
+{
+    exr_storage_t storage = EXR_STORAGE_LAST_TYPE;
+    if (exr_get_storage(ctxt, 0, &storage) != EXR_ERR_SUCCESS || storage != EXR_STORAGE_SCANLINE) {
+        set_error(error, error_size, "cannot read %s: not a flat scanline image", path);
+        return -1;
+    }
+    if (channel_list->num_channels <= 0) {
+        set_error(error, error_size, "cannot read %s: no channels", path);
+        return -1;
+    }
+    for (int i = 0; i < channel_list->num_channels; ++i) {
+        const exr_attr_chlist_entry_t *entry = &channel_list->entries[i];
+        if (entry->x_sampling != 1 || entry->y_sampling != 1) {
+            set_error(error, error_size, "cannot read %s: channel '%s' is subsampled", path,
+                      entry->name.str);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static char *copy_string(const char *text)
+{
+    size_t size = strlen(text) + 1;
+    char *copy = malloc(size);
+    if (copy != NULL)
+        memcpy(copy, text, size);
+    return copy;
+}
+
+static int allocate_image(struct exr_image *image, int width, int height,
+                          const exr_attr_chlist_t *channel_list)
+{
+    int count = channel_list->num_channels;
+    size_t values = (size_t)width * (size_t)height;
+    image->width = width;
+    image->height = height;
+    image->names = calloc((size_t)count, sizeof *image->names);
+    image->pixels = calloc((size_t)count, sizeof *image->pixels);
+    if (image->names == NULL || image->pixels == NULL)
+        return -1;
+    image->channel_count = count;
+    for (int i = 0; i < count; ++i) {
+        image->names[i] = copy_string(channel_list->entries[i].name.str);
+        image->pixels[i] = malloc(values * sizeof(float));
+        if (image->names[i] == NULL || image->pixels[i] == NULL)
+            return -1;
+    }
+    return 0;
+}
+
+static float *find_plane(const struct exr_image *image, const char *name)
+{
+    for (int i = 0; i < image->channel_count; ++i) {
+        if (strcmp(image->names[i], name) == 0)
+            return image->pixels[i];
+    }
+    return NULL;
+}
+
+static exr_result_t point_pipeline_at_planes(exr_decode_pipeline_t *pipeline,
+                                             const struct exr_image *image, int first_line)
+{
+    size_t first_value = (size_t)(pipeline->chunk.start_y - first_line) * (size_t)image->width;
+    for (int i = 0; i < pipeline->channel_count; ++i) {
+        exr_coding_channel_info_t *in = &pipeline->channels[i];
+        float *plane = find_plane(image, in->channel_name);
+        if (plane == NULL) {
+            snprintf(library_message, sizeof library_message,
+                     "library delivered unknown channel '%s'", in->channel_name);
+            return EXR_ERR_INCORRECT_CHUNK;
+        }
+        /* Asking for FLOAT makes the library convert HALF and UINT channels. */
+        in->user_bytes_per_element = sizeof(float);
+        in->user_data_type = EXR_PIXEL_FLOAT;
+        in->user_pixel_stride = sizeof(float);
+        in->user_line_stride = (int32_t)(sizeof(float) * (size_t)image->width);
+        in->decode_to_ptr = (uint8_t *)(plane + first_value);
+    }
+    return EXR_ERR_SUCCESS;
+}
+
+static exr_result_t read_chunks(exr_const_context_t ctxt, const exr_attr_box2i_t *window,
+                                struct exr_image *image)
+{
+    int32_t lines_per_chunk = 0;
+    exr_result_t result = exr_get_scanlines_per_chunk(ctxt, 0, &lines_per_chunk);
+    if (result != EXR_ERR_SUCCESS)
+        return result;
+
+    exr_decode_pipeline_t pipeline = EXR_DECODE_PIPELINE_INITIALIZER;
+    int pipeline_ready = 0;
+    for (int y = window->min.y; y <= window->max.y && result == EXR_ERR_SUCCESS;
+         y += lines_per_chunk) {
+        exr_chunk_info_t chunk;
+        result = exr_read_scanline_chunk_info(ctxt, 0, y, &chunk);
+        if (result != EXR_ERR_SUCCESS)
+            break;
+        if (pipeline_ready) {
+            result = exr_decoding_update(ctxt, 0, &chunk, &pipeline);
+        } else {
+            result = exr_decoding_initialize(ctxt, 0, &chunk, &pipeline);
+            pipeline_ready = result == EXR_ERR_SUCCESS;
+        }
+        if (result == EXR_ERR_SUCCESS)
+            result = point_pipeline_at_planes(&pipeline, image, window->min.y);
+        if (result == EXR_ERR_SUCCESS)
+            result = exr_decoding_choose_default_routines(ctxt, 0, &pipeline);
+        if (result == EXR_ERR_SUCCESS)
+            result = exr_decoding_run(ctxt, 0, &pipeline);
+    }
+    if (pipeline_ready)
+        exr_decoding_destroy(ctxt, &pipeline);
+    return result;
+}
+
+static int read_opened_planes(exr_context_t ctxt, const char *path, struct exr_image *image,
+                              char *error, size_t error_size)
+{
+    exr_attr_box2i_t window;
+    const exr_attr_chlist_t *channel_list = NULL;
+    exr_result_t result = exr_get_data_window(ctxt, 0, &window);
+    if (result == EXR_ERR_SUCCESS)
+        result = exr_get_channels(ctxt, 0, &channel_list);
+    if (result != EXR_ERR_SUCCESS) {
+        set_error(error, error_size, "cannot read %s: %s", path, library_detail(result));
+        return -1;
+    }
+    if (check_readable_layout(ctxt, path, channel_list, error, error_size) != 0)
+        return -1;
+
+    int width = window.max.x - window.min.x + 1;
+    int height = window.max.y - window.min.y + 1;
+    if (allocate_image(image, width, height, channel_list) != 0) {
+        set_error(error, error_size, "cannot read %s: out of memory for %dx%d pixels", path, width,
+                  height);
+        return -1;
+    }
+    result = read_chunks(ctxt, &window, image);
+    if (result != EXR_ERR_SUCCESS) {
+        set_error(error, error_size, "cannot read %s: %s", path, library_detail(result));
+        return -1;
+    }
+    return 0;
+}
+
+int exr_read_planes(const char *path, struct exr_image *image, char *error, size_t error_size)
+{
+    if (image == NULL) {
+        set_error(error, error_size, "cannot read EXR file: no image to read into");
+        return -1;
+    }
+    memset(image, 0, sizeof *image);
+    exr_context_t ctxt = NULL;
+    if (open_for_reading(path, &ctxt, error, error_size) != 0)
+        return -1;
+    int status = read_opened_planes(ctxt, path, image, error, error_size);
+    exr_finish(&ctxt);
+    if (status != 0)
+        exr_image_free(image);
+    return status;
+}
+
+void exr_image_free(struct exr_image *image)
+{
+    if (image == NULL)
+        return;
+    for (int i = 0; i < image->channel_count; ++i) {
+        if (image->names != NULL)
+            free(image->names[i]);
+        if (image->pixels != NULL)
+            free(image->pixels[i]);
+    }
+    free(image->names);
+    free(image->pixels);
+    memset(image, 0, sizeof *image);
+}
+
+/* Copies the value of `found` into `out`; returns -1 and fills `reason` if it does not fit. */
+static int copy_attribute_value(const exr_attribute_t *found, struct exr_attribute *out,
+                                char *string_buffer, size_t string_buffer_size, char *reason,
+                                size_t reason_size)
+{
+    if (found->type == EXR_ATTR_DOUBLE) {
+        out->double_value = found->d;
+    } else if (found->type == EXR_ATTR_INT) {
+        out->int_value = found->i;
+    } else {
+        /* EXR strings carry a length and need not be NUL-terminated in the file. */
+        size_t length = (size_t)(found->string->length > 0 ? found->string->length : 0);
+        if (string_buffer == NULL || length >= string_buffer_size) {
+            snprintf(reason, reason_size, "string attribute '%s' needs %zu bytes", found->name,
+                     length + 1);
+            return -1;
+        }
+        if (length > 0)
+            memcpy(string_buffer, found->string->str, length);
+        string_buffer[length] = '\0';
+        out->string_value = string_buffer;
+    }
+    return 0;
+}
+
+int exr_read_attribute(const char *path, const char *name, struct exr_attribute *out_value,
+                       char *string_buffer, size_t string_buffer_size, char *error,
+                       size_t error_size)
+{
+    if (out_value == NULL) {
+        set_error(error, error_size, "cannot read EXR file: no attribute to read into");
+        return -1;
+    }
+    exr_context_t ctxt = NULL;
+    if (open_for_reading(path, &ctxt, error, error_size) != 0)
+        return -1;
+
+    char reason[256] = "";
+    const exr_attribute_t *found = NULL;
+    exr_attribute_type_t wanted = library_type_of(out_value->kind);
+    if (name == NULL || exr_get_attribute_by_name(ctxt, 0, name, &found) != EXR_ERR_SUCCESS) {
+        snprintf(reason, sizeof reason, "no attribute '%s'", name != NULL ? name : "(null)");
+    } else if (found->type != wanted) {
+        snprintf(reason, sizeof reason, "attribute '%s' has type '%s'", name, found->type_name);
+    } else if (copy_attribute_value(found, out_value, string_buffer, string_buffer_size, reason,
+                                    sizeof reason) == 0) {
+        out_value->name = name;
+    }
+    exr_finish(&ctxt);
+
+    if (reason[0] != '\0') {
+        set_error(error, error_size, "cannot read %s: %s", path, reason);
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,21 @@
+/* Progress on stderr: one rewritten line on a terminal, a line every few seconds otherwise. */
+#ifndef TL_PROGRESS_H
+#define TL_PROGRESS_H
+
+struct progress {
+    const char *label;
+    double start, last_report;
+    int on_terminal, quiet, shown;
+};
+
+double monotonic_seconds(void);
+
+void progress_start(struct progress *progress, const char *label, int quiet);
+
+/* fraction in [0, 1]; rate is printed as "RATE samples/s". */
+void progress_update(struct progress *progress, double fraction, double samples_done);
+
+/* Ends the rewritten line, if any. */
+void progress_finish(struct progress *progress);
+
+#endif

@@ -1,0 +1,44 @@
+/* Rendering one plane: profile -> plane -> device run -> references -> output files. */
+#ifndef TL_RENDER_H
+#define TL_RENDER_H
+
+#include "cl_device.h"
+#include "plane.h"
+#include "profile.h"
+
+#include <stdint.h>
+
+struct plane_request {
+    const char *profile_spec;
+    double transmittance; /* 0 < T < 1; 0 keeps a CSV profile's own values */
+    int has_mubar_range, has_mu_c_range;
+    struct axis_range mubar, mu_c; /* default 0:mu_max each */
+    int width, height;
+    uint64_t samples;
+    uint32_t seed;
+    int batch_chunks; /* 0 adapts */
+    int local_size;   /* 0 chooses */
+    int quiet;
+    const char *csv_path, *exr_path, *png_path;
+};
+
+void plane_request_defaults(struct plane_request *request);
+
+/* Usage errors for output paths that cannot be written, before any work is done. */
+void plane_request_check_outputs(const struct plane_request *request);
+
+/* A request checked and resolved: its profile loaded and scaled, its axes known. */
+struct plane_job {
+    const struct plane_request *request;
+    struct profile profile;
+    struct plane plane;
+};
+
+/* Loads the profile and lays out the plane; bad input is a usage error. Nothing touches a
+ * device, so a command can check all its input before it opens one. */
+void plane_job_prepare(struct plane_job *job, const struct plane_request *request);
+
+/* Renders the plane, writes its outputs (all of them or none) and frees the job. */
+void plane_job_render(struct plane_job *job, const struct cl_target *target);
+
+#endif
