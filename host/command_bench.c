@@ -21,14 +21,14 @@ static const char BENCH_HELP[] =
     "Times the OpenCL kernel and the scalar C build of the same estimator code (OpenMP over\n"
     "configurations, dynamic schedule) on one workload, in one process, and checks that\n"
     "both count the expected lookups and agree statistically.\n"
-    "Default workload: bump at T = 0.05, a 256x256 plane on the default axes, 512 samples.\n"
+    "Default workload: bump at T = 0.05, a 256x256 plane on the default axes, 1024 samples.\n"
     "\n"
     "  --profile NAME|FILE.csv  workload profile (default bump)\n"
     "  --transmittance T        (default 0.05)\n"
     "  --repeat R               time each side R times and print the median (default 3)\n"
     "  --host-threads N         OpenMP threads for the C reference (default: all cores)\n"
-    "  --size, --samples, --seed, --device, --local-size as for render (size 256x256,\n"
-    "                           samples 512)\n";
+    "  --size, --samples, --seed, --device, --sampling, --lanes, --local-size as for\n"
+    "                           render (size 256x256, samples 1024)\n";
 
 struct bench_side {
     const char *label;
@@ -94,7 +94,7 @@ int command_bench(int argc, char **argv)
     plane_request_defaults(&request);
     request.profile_spec = "bump";
     request.transmittance = 0.05;
-    request.samples = 512;
+    request.samples = 1024;
     request.quiet = 1;
     struct run_options run = {0};
     struct arguments args = {argc, argv, 1, "bench"};
@@ -131,21 +131,26 @@ int command_bench(int argc, char **argv)
 
     struct cl_target target;
     cl_choose_device(run.device_spec, &target);
-    struct run_spec spec = {&profile,
-                            result.configs,
-                            plane_size(&plane),
-                            request.samples,
-                            request.seed,
-                            TL_ESTIMATOR_RRT,
-                            result.reference[0].mean,
-                            0,
-                            request.local_size,
-                            1};
+    struct run_spec spec = {.profile = &profile,
+                            .configs = result.configs,
+                            .config_count = plane_size(&plane),
+                            .samples = request.samples,
+                            .seed = request.seed,
+                            .estimator = TL_ESTIMATOR_RRT,
+                            .sampling = request.sampling,
+                            .lanes = plane_request_lanes(&request, &target),
+                            .shift = result.reference[0].mean,
+                            .local_size = request.local_size,
+                            .quiet = 1};
 
     printf("workload: %s T=%g, %dx%d plane, %llu samples per configuration, seed %u\n",
            profile.name, request.transmittance, plane.width, plane.height,
            (unsigned long long)request.samples, request.seed);
-    printf("kernel:   [%d] %s (%s)\n", target.index, target.name, target.platform_name);
+    printf("kernel:   [%d] %s (%s), %s, sampling %s\n", target.index, target.name,
+           target.platform_name, spec.lanes > 0 ? "lanes kernel" : "simple kernel",
+           spec.sampling == TL_SAMPLING_POISSON ? "poisson" : "tracking");
+    if (spec.lanes > 0)
+        printf("          %d lanes per work-item\n", spec.lanes);
     printf("host:     scalar C, OpenMP, %d threads\n", omp_get_max_threads());
 
     size_t bytes = (size_t)plane_size(&plane) * sizeof(tl_stats);

@@ -20,6 +20,10 @@ static const char FIGURE_HELP[] =
     "\n"
     "  --out DIR                output directory (created if missing)\n" RUN_OPTIONS_HELP;
 
+/* Enough for smooth maps where the variance is finite (the sample variance's relative sd is
+ * about sqrt(2 / N) = 3% there), and all 18 planes in under two minutes on two CPU cores. */
+enum { FIGURE_SAMPLES = 2048 };
+
 static const struct {
     double transmittance;
     const char *suffix;
@@ -41,6 +45,7 @@ int command_figure(int argc, char **argv)
 {
     struct plane_request base;
     plane_request_defaults(&base);
+    base.samples = FIGURE_SAMPLES;
     struct run_options run = {0};
     struct arguments args = {argc, argv, 1, "figure"};
     const char *out_dir = NULL, *value;

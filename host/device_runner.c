@@ -10,7 +10,18 @@
 /* A launch should take about this long: short enough for a GPU watchdog and for progress
  * lines, long enough that launch overhead does not count. */
 static const double TARGET_LAUNCH_SECONDS = 0.3;
-enum { DEFAULT_LOCAL_SIZE = 64 };
+/* Work-group sizes: wide for the simple kernel, so PoCL can try to vectorise across
+ * work-items; small for the lanes kernel, whose work-items are heavy and vary in cost
+ * with mubar, so that groups balance across threads. */
+enum { SIMPLE_LOCAL_SIZE = 64, LANES_LOCAL_SIZE = 1 };
+
+void kernel_build_options(char *options, size_t size, tl_u32 estimator, tl_u32 profile_kind,
+                          tl_u32 sampling, int lanes)
+{
+    snprintf(options, size,
+             "-cl-std=CL1.2 -DTL_ESTIMATOR=%u -DTL_PROFILE_KIND=%u -DTL_SAMPLING=%u -DTL_LANES=%d",
+             estimator, profile_kind, sampling, lanes);
+}
 
 static cl_mem make_buffer(cl_context context, cl_mem_flags flags, size_t size, void *data)
 {
@@ -20,12 +31,15 @@ static cl_mem make_buffer(cl_context context, cl_mem_flags flags, size_t size, v
     return buffer;
 }
 
-static size_t choose_local_size(const struct cl_target *target, cl_kernel kernel, int requested)
+static size_t choose_local_size(const struct cl_target *target, cl_kernel kernel, int requested,
+                                int lanes)
 {
     size_t limit = 0;
     CL_CHECK(clGetKernelWorkGroupInfo(kernel, target->device, CL_KERNEL_WORK_GROUP_SIZE,
                                       sizeof limit, &limit, NULL));
-    size_t local = requested > 0 ? (size_t)requested : DEFAULT_LOCAL_SIZE;
+    size_t local = requested > 0 ? (size_t)requested
+                   : lanes > 0   ? LANES_LOCAL_SIZE
+                                 : SIMPLE_LOCAL_SIZE;
     if (local > limit)
         local = limit;
     return local;
@@ -44,8 +58,8 @@ void run_on_device(const struct cl_target *target, const struct run_spec *spec, 
                    struct run_totals *totals)
 {
     char options[256];
-    snprintf(options, sizeof options, "-cl-std=CL1.2 -DTL_ESTIMATOR=%u -DTL_PROFILE_KIND=%u",
-             spec->estimator, spec->profile->kind);
+    kernel_build_options(options, sizeof options, spec->estimator, spec->profile->kind,
+                         spec->sampling, spec->lanes);
     struct cl_session session;
     cl_session_open(&session, target, options);
     cl_int status;
@@ -76,11 +90,11 @@ void run_on_device(const struct cl_target *target, const struct run_spec *spec, 
     CL_CHECK(clSetKernelArg(kernel, 9, sizeof spec->seed, &spec->seed));
     CL_CHECK(clSetKernelArg(kernel, 10, sizeof spec->shift, &spec->shift));
 
-    size_t local = choose_local_size(target, kernel, spec->local_size);
+    size_t local = choose_local_size(target, kernel, spec->local_size, spec->lanes);
     size_t global = (count + local - 1) / local * local;
     struct progress progress;
     progress_start(&progress, target->name, spec->quiet);
-    double start = monotonic_seconds();
+    double start = monotonic_seconds(); /* launches only: the build is a one-off cost */
     tl_u64 chunks = spec->batch_chunks > 0 ? (tl_u64)spec->batch_chunks : 1;
     int launches = 0;
     for (tl_u64 begin = 0; begin < spec->samples;) {

@@ -15,8 +15,8 @@ void run_on_host(const struct run_spec *spec, tl_stats *stats, struct run_totals
     double start = monotonic_seconds();
 #pragma omp parallel for schedule(dynamic, 1)
     for (int i = 0; i < spec->config_count; i++)
-        tl_run_samples(&stats[i], spec->estimator, &sampler, &spec->configs[i], (tl_u32)i, 0,
-                       spec->samples, spec->seed, spec->shift);
+        tl_run_samples(&stats[i], spec->estimator, spec->sampling, &sampler, &spec->configs[i],
+                       (tl_u32)i, 0, spec->samples, spec->seed, spec->shift);
     run_totals_sum(stats, spec->config_count, totals);
     totals->seconds = monotonic_seconds() - start;
     totals->launches = 0;

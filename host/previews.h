@@ -11,7 +11,7 @@
 
 #include "plane_result.h"
 
-#define PREVIEW_LOG10_VARIANCE_LO (-6.0)
+#define PREVIEW_LOG10_VARIANCE_LO (-4.0)
 #define PREVIEW_LOG10_VARIANCE_HI 4.0
 
 /* Paths of the two previews for a --png PATH: PATH without ".png", then ".mean.png" and

@@ -11,12 +11,20 @@
 #include <math.h>
 #include <string.h>
 
+int plane_request_lanes(const struct plane_request *r, const struct cl_target *target)
+{
+    if (r->lanes != LANES_AUTO)
+        return r->lanes;
+    return target->type & CL_DEVICE_TYPE_GPU ? 1 : 16;
+}
+
 void plane_request_defaults(struct plane_request *r)
 {
     memset(r, 0, sizeof *r);
+    r->lanes = LANES_AUTO;
     r->transmittance = 0.25;
     r->width = r->height = 256;
-    r->samples = 16384;
+    r->samples = 4096;
     r->seed = 1;
 }
 
@@ -91,13 +99,21 @@ void plane_job_render(struct plane_job *job, const struct cl_target *target)
     result.transmittance = exp(-job->profile.depth);
     result.scaled = r->transmittance > 0.0;
     result.seed = r->seed;
-    result.estimator_name = "rrt";
+    result.estimator_name = r->sampling == TL_SAMPLING_POISSON ? "rrt (poisson)" : "rrt (tracking)";
     result.device_name = target->name;
 
-    struct run_spec spec = {
-        &job->profile, result.configs,   plane_size(&job->plane),  r->samples,
-        r->seed,       TL_ESTIMATOR_RRT, result.reference[0].mean, r->batch_chunks,
-        r->local_size, r->quiet};
+    struct run_spec spec = {.profile = &job->profile,
+                            .configs = result.configs,
+                            .config_count = plane_size(&job->plane),
+                            .samples = r->samples,
+                            .seed = r->seed,
+                            .estimator = TL_ESTIMATOR_RRT,
+                            .sampling = r->sampling,
+                            .lanes = plane_request_lanes(r, target),
+                            .shift = result.reference[0].mean,
+                            .batch_chunks = r->batch_chunks,
+                            .local_size = r->local_size,
+                            .quiet = r->quiet};
     run_on_device(target, &spec, result.stats, &result.totals);
     write_outputs(r, &result);
     plane_result_report(&result, r->quiet);

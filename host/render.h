@@ -16,11 +16,17 @@ struct plane_request {
     int width, height;
     uint64_t samples;
     uint32_t seed;
-    int batch_chunks; /* 0 adapts */
-    int local_size;   /* 0 chooses */
+    unsigned sampling; /* TL_SAMPLING_TRACKING or TL_SAMPLING_POISSON */
+    int lanes;         /* 0: the simple kernel; 1, 4, 8, 16: the lanes kernel; LANES_AUTO */
+    int batch_chunks;  /* 0 adapts */
+    int local_size;    /* 0 chooses */
     int quiet;
     const char *csv_path, *exr_path, *png_path;
 };
+
+/* Lanes by default: 16 on CPU devices (SIMD units), 1 on GPUs (work-items are lanes). */
+#define LANES_AUTO (-1)
+int plane_request_lanes(const struct plane_request *request, const struct cl_target *target);
 
 void plane_request_defaults(struct plane_request *request);
 

@@ -7,6 +7,8 @@
 #include "profile.h"
 #include "../kernels/tl_common.h"
 
+#include <stddef.h>
+
 struct run_spec {
     const struct profile *profile;
     const tl_config *configs;
@@ -14,6 +16,8 @@ struct run_spec {
     tl_u64 samples; /* per configuration */
     tl_u32 seed;
     tl_u32 estimator;
+    tl_u32 sampling;  /* TL_SAMPLING_* */
+    int lanes;        /* samples in flight per work-item: 0 the simple kernel, else 1,4,8,16 */
     double shift;     /* the analytic mean: samples are summed about it */
     int batch_chunks; /* chunks of TL_CHUNK_SAMPLES per launch; 0 adapts to the device */
     int local_size;   /* work-group size; 0 chooses */
@@ -25,6 +29,10 @@ struct run_totals {
     tl_u64 samples, lookups, nonfinite;
     int launches;
 };
+
+/* The -D options that specialise the kernel source (kernels/tracklab.cl). */
+void kernel_build_options(char *options, size_t size, tl_u32 estimator, tl_u32 profile_kind,
+                          tl_u32 sampling, int lanes);
 
 /* Fills stats[config_count]. */
 void run_on_device(const struct cl_target *target, const struct run_spec *spec, tl_stats *stats,

@@ -13,12 +13,22 @@
 #include "tl_rng.h"
 #include "estimators/rrt.h"
 
-TL_FUNC tl_sample tl_estimator_sample(tl_u32 estimator, const tl_profile *profile,
-                                      const tl_config *config, tl_rng *rng)
+/* One sample of the configuration's estimator; its random numbers are those of
+ * (seed, estimator stream, configuration, sample). */
+TL_FUNC tl_sample tl_estimator_sample(tl_u32 estimator, tl_u32 sampling, const tl_profile *profile,
+                                      const tl_config *config, tl_u32 seed, tl_u32 config_index,
+                                      tl_u64 sample)
 {
+    tl_rng rng;
+    tl_rng_init(&rng, seed, estimator, config_index, sample);
     switch (estimator) {
     default:
-        return tl_rrt_sample(profile, config->mubar, config->mu_c, rng);
+        if (sampling == TL_SAMPLING_POISSON) {
+            tl_rng count_rng;
+            tl_rng_init(&count_rng, seed, estimator | TL_COUNT_STREAM, config_index, sample);
+            return tl_rrt_sample_poisson(profile, config->mubar, config->mu_c, &rng, &count_rng);
+        }
+        return tl_rrt_sample_tracking(profile, config->mubar, config->mu_c, &rng);
     }
 }
 
@@ -38,9 +48,9 @@ TL_FUNC void tl_stats_merge(tl_stats *acc, tl_u64 n, double mean, double m2)
 /* Runs samples [sample_begin, sample_end) of one configuration; sample_begin must be a
  * multiple of TL_CHUNK_SAMPLES. Within a chunk, sums are taken about `shift` (the analytic
  * mean), which keeps the one-pass variance free of cancellation. */
-TL_FUNC void tl_run_samples(tl_stats *stats, tl_u32 estimator, const tl_profile *profile,
-                            const tl_config *config, tl_u32 config_index, tl_u64 sample_begin,
-                            tl_u64 sample_end, tl_u32 seed, double shift)
+TL_FUNC void tl_run_samples(tl_stats *stats, tl_u32 estimator, tl_u32 sampling,
+                            const tl_profile *profile, const tl_config *config, tl_u32 config_index,
+                            tl_u64 sample_begin, tl_u64 sample_end, tl_u32 seed, double shift)
 {
     for (tl_u64 chunk = sample_begin; chunk < sample_end; chunk += TL_CHUNK_SAMPLES) {
         tl_u64 chunk_end =
@@ -48,9 +58,8 @@ TL_FUNC void tl_run_samples(tl_stats *stats, tl_u32 estimator, const tl_profile 
         tl_u64 n = 0;
         double sum = 0.0, sum_sq = 0.0;
         for (tl_u64 sample = chunk; sample < chunk_end; sample++) {
-            tl_rng rng;
-            tl_rng_init(&rng, seed, estimator, config_index, sample);
-            tl_sample s = tl_estimator_sample(estimator, profile, config, &rng);
+            tl_sample s = tl_estimator_sample(estimator, sampling, profile, config, seed,
+                                              config_index, sample);
             double value = config->weight_scale * (double)s.weight;
             stats->lookups += s.lookups;
             if (!TL_ISFINITE(value)) {

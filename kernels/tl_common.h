@@ -38,6 +38,19 @@ typedef uint64_t tl_u64;
 /* Estimator ids, passed to the kernel as -DTL_ESTIMATOR and used as the random stream. */
 #define TL_ESTIMATOR_RRT 1u
 
+/* How tentative collisions are drawn (-DTL_SAMPLING): exponential steps of rate mubar, or
+ * a Poisson(mubar) count of independent uniform points. Both are the same Poisson process,
+ * so the estimator has the same distribution. */
+#define TL_SAMPLING_TRACKING 0u
+#define TL_SAMPLING_POISSON 1u
+
+/* The Poisson count draws its uniforms from its own stream: key (seed, stream | this). */
+#define TL_COUNT_STREAM 0x80000000u
+
+/* A Poisson count is drawn by inversion in pieces of mean at most this, so that
+ * exp(-mean) stays a normal float. */
+#define TL_POISSON_PIECE_MEAN 64.0f
+
 /* One configuration of the estimator. weight_scale is exp(-mu_c * d), computed in double on
  * the host because it is common to every sample of the configuration. */
 typedef struct {

@@ -1,8 +1,13 @@
 /* One work-item per configuration: runs a batch of samples and merges them into that
  * configuration's statistics, which persist in `stats` across launches.
  *
- * Compile-time constants (-D): TL_ESTIMATOR (estimator id), TL_PROFILE_KIND. */
+ * Compile-time constants (-D): TL_ESTIMATOR (estimator id), TL_PROFILE_KIND, TL_SAMPLING,
+ * and TL_LANES: 0 runs one sample at a time (estimator.h), 1, 4, 8 or 16 that many samples
+ * in flight per work-item (estimators/rrt_lanes.h). */
 #include "estimator.h"
+#if TL_LANES > 0
+#include "estimators/rrt_lanes.h"
+#endif
 
 __kernel void tl_estimate(__global const tl_config *configs, __global tl_stats *stats,
                           tl_u32 config_count, float profile_scale, tl_u32 knot_count,
@@ -15,8 +20,13 @@ __kernel void tl_estimate(__global const tl_config *configs, __global tl_stats *
     tl_profile profile = {TL_PROFILE_KIND, knot_count, profile_scale, knot_z, knot_mu};
     tl_config config = configs[index];
     tl_stats local_stats = stats[index];
-    tl_run_samples(&local_stats, TL_ESTIMATOR, &profile, &config, index, sample_begin, sample_end,
-                   seed, shift);
+#if TL_LANES > 0
+    tl_rrt_lanes_run(&local_stats, TL_SAMPLING, &profile, &config, index, sample_begin, sample_end,
+                     seed, shift);
+#else
+    tl_run_samples(&local_stats, TL_ESTIMATOR, TL_SAMPLING, &profile, &config, index, sample_begin,
+                   sample_end, seed, shift);
+#endif
     stats[index] = local_stats;
 }
 

@@ -307,8 +307,12 @@ def sampling_skewness(m, central, mu_c, mubar, n):
 
 # ------------------------------------------------------------------- plane
 
-def plane_table(profile, size, mu_c_range, mubar_range, samples):
-    """All columns of the CSV as arrays of shape (H, W): row iy, column ix."""
+def plane_table(profile, size, mu_c_range, mubar_range, samples, skewness=True):
+    """All columns of the CSV as arrays of shape (H, W): row iy, column ix.
+
+    skewness=False leaves out the two skewness columns, which take high-precision
+    arithmetic per configuration (seconds for a test plane, minutes for 256 x 256).
+    """
     width, height = size
     (b_lo, b_hi), (c_lo, c_hi) = mubar_range, mu_c_range
     # Pixel centres: mubar grows left to right (ix), mu_c grows upwards (iy = 0 on top).
@@ -326,11 +330,8 @@ def plane_table(profile, size, mu_c_range, mubar_range, samples):
     a4 = 6.0 * r2 / mubar - 4.0 * r3 / mubar ** 2 + r4 / mubar ** 3
     var, log10_var = variance(-m, a2)
     relsd = relsd_of_sample_variance(a2, a3, a4, r4 / mubar ** 3, samples)
-    _, central6 = central_moments(profile, orders=(2, 3, 4, 5, 6))
-    skew = np.array([sampling_skewness(m, central6, c, b, samples)
-                     for c, b in zip(mu_c.ravel(), mubar.ravel())])
 
-    return {
+    table = {
         "ix": ix, "iy": iy, "mu_c": mu_c, "mubar": mubar,
         "samples": np.full_like(ix, samples),
         "ref_mean": np.full_like(mubar, math.exp(-m)),
@@ -341,9 +342,14 @@ def plane_table(profile, size, mu_c_range, mubar_range, samples):
         "bounding": (mubar >= np.maximum(profile.mu_max - mu_c,
                                          mu_c - profile.mu_min)).astype(int),
         "nonnegative": (mubar >= profile.mu_max - mu_c).astype(int),
-        "ref_skew_mean": skew[:, 0].reshape(mubar.shape),
-        "ref_skew_variance": skew[:, 1].reshape(mubar.shape),
     }
+    if skewness:
+        _, central6 = central_moments(profile, orders=(2, 3, 4, 5, 6))
+        skew = np.array([sampling_skewness(m, central6, c, b, samples)
+                         for c, b in zip(mu_c.ravel(), mubar.ravel())])
+        table["ref_skew_mean"] = skew[:, 0].reshape(mubar.shape)
+        table["ref_skew_variance"] = skew[:, 1].reshape(mubar.shape)
+    return table
 
 
 def format_value(x):

@@ -2,6 +2,7 @@
  * reports sizes and offsets through the tl_layout kernel and they must equal the host's. */
 #include "check.h"
 #include "cl_device.h"
+#include "runner.h"
 
 #include "../kernels/tl_common.h"
 
@@ -15,8 +16,11 @@ int main(void)
 {
     struct cl_target target;
     cl_choose_device(NULL, &target);
+    char options[256];
+    kernel_build_options(options, sizeof options, TL_ESTIMATOR_RRT, TL_PROFILE_CONST,
+                         TL_SAMPLING_TRACKING, 16);
     struct cl_session session;
-    cl_session_open(&session, &target, "-cl-std=CL1.2 -DTL_ESTIMATOR=1 -DTL_PROFILE_KIND=0");
+    cl_session_open(&session, &target, options);
     cl_int status;
     cl_kernel kernel = clCreateKernel(session.program, "tl_layout", &status);
     CL_CHECK(status);

@@ -16,7 +16,9 @@ typedef struct {
     tl_u32 lookups; /* evaluations of mu */
 } tl_sample;
 
-TL_FUNC tl_sample tl_rrt_sample(const tl_profile *profile, float mubar, float mu_c, tl_rng *rng)
+/* The stepping form, as the paper writes the algorithm. */
+TL_FUNC tl_sample tl_rrt_sample_tracking(const tl_profile *profile, float mubar, float mu_c,
+                                         tl_rng *rng)
 {
     float step_scale = 1.0f / mubar;
     float x = 0.0f;
@@ -28,6 +30,42 @@ TL_FUNC tl_sample tl_rrt_sample(const tl_profile *profile, float mubar, float mu
         float residual = tl_profile_eval(profile, x) - mu_c;
         s.weight *= 1.0f - residual * step_scale;
         s.lookups++;
+    }
+    return s;
+}
+
+/* The number of pieces a Poisson(mean) count is split into (see TL_POISSON_PIECE_MEAN). */
+TL_FUNC tl_u32 tl_poisson_pieces(float mean)
+{
+    return (tl_u32)(mean / TL_POISSON_PIECE_MEAN) + 1u;
+}
+
+/* Poisson(piece_mean) by inversion of one uniform u in (0, 1]. */
+TL_FUNC tl_u32 tl_poisson_inverse(float piece_mean, float u)
+{
+    float p = TL_EXP(-piece_mean), cdf = p;
+    tl_u32 k = 0;
+    while (u > cdf && p > 0.0f) {
+        k++;
+        p *= piece_mean / (float)k;
+        cdf += p;
+    }
+    return k;
+}
+
+/* The Poisson form: K ~ Poisson(mubar) from the count stream, then K independent uniform
+ * points. No step depends on the one before. */
+TL_FUNC tl_sample tl_rrt_sample_poisson(const tl_profile *profile, float mubar, float mu_c,
+                                        tl_rng *rng, tl_rng *count_rng)
+{
+    tl_u32 pieces = tl_poisson_pieces(mubar), count = 0;
+    for (tl_u32 i = 0; i < pieces; i++)
+        count += tl_poisson_inverse(mubar / (float)pieces, tl_rng_uniform_open0(count_rng));
+    float step_scale = 1.0f / mubar;
+    tl_sample s = {1.0f, count};
+    for (tl_u32 i = 0; i < count; i++) {
+        float residual = tl_profile_eval(profile, tl_rng_uniform_open0(rng)) - mu_c;
+        s.weight *= 1.0f - residual * step_scale;
     }
     return s;
 }
