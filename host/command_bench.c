@@ -72,19 +72,35 @@ static int check_lookups(const struct plane_result *r, const struct bench_side *
 }
 
 /* Means of the two runs, compared as if independent (they share random numbers, so this is
- * conservative): every configuration within 5 standard errors of the difference. */
+ * conservative): within 5 standard errors of the difference wherever the sample mean is
+ * close to normal (predicted relsd of the sample variance below 0.1; elsewhere one rare
+ * sample, drawn differently because a device's log or exp rounds differently, can move a
+ * mean by many standard errors). */
 static int check_agreement(const struct plane_result *r, const tl_stats *a, const tl_stats *b)
 {
     double worst = 0.0;
-    int count = plane_size(&r->plane);
+    int count = plane_size(&r->plane), worst_index = 0, compared = 0;
     for (int i = 0; i < count; i++) {
+        if (!(r->reference[i].relsd_variance < 0.1))
+            continue;
+        compared++;
         double se = sqrt(r->reference[i].variance / (double)a[i].count +
                          r->reference[i].variance / (double)b[i].count);
         double z = se > 0.0 ? fabs(a[i].mean - b[i].mean) / se : 0.0;
-        worst = fmax(worst, z);
+        if (z > worst) {
+            worst = z;
+            worst_index = i;
+        }
     }
-    printf("kernel vs host means: largest |z| = %.3g over %d configurations %s\n", worst, count,
-           worst < 5.0 ? "ok" : "MISMATCH");
+    int ix = worst_index % r->plane.width, iy = worst_index / r->plane.width;
+    printf("kernel vs host means: largest |z| = %.3g over the %d of %d configurations with a "
+           "nearly normal mean %s\n",
+           worst, compared, count, worst < 5.0 ? "ok" : "MISMATCH");
+    printf("  at ix=%d iy=%d (mubar %.6g, mu_c %.6g): means %.10g and %.10g, %llu and %llu "
+           "samples\n",
+           ix, iy, plane_mubar(&r->plane, ix), plane_mu_c(&r->plane, iy), a[worst_index].mean,
+           b[worst_index].mean, (unsigned long long)a[worst_index].count,
+           (unsigned long long)b[worst_index].count);
     return worst < 5.0;
 }
 

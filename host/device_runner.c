@@ -10,10 +10,12 @@
 /* A launch should take about this long: short enough for a GPU watchdog and for progress
  * lines, long enough that launch overhead does not count. */
 static const double TARGET_LAUNCH_SECONDS = 0.3;
-/* Work-group sizes: wide for the simple kernel, so PoCL can try to vectorise across
- * work-items; small for the lanes kernel, whose work-items are heavy and vary in cost
- * with mubar, so that groups balance across threads. */
-enum { SIMPLE_LOCAL_SIZE = 64, LANES_LOCAL_SIZE = 1 };
+/* Work-group sizes. On a CPU: wide for the simple kernel, so PoCL can try to vectorise
+ * across work-items; one work-item for the lanes kernel, whose work-items are heavy and
+ * vary in cost with mubar, so that the driver's dynamic hand-out of groups to threads
+ * balances the plane. On a GPU: enough work-items per group to fill a multiprocessor;
+ * neighbours in a group are neighbours in a row of the plane and cost about the same. */
+enum { CPU_SIMPLE_LOCAL_SIZE = 64, CPU_LANES_LOCAL_SIZE = 1, GPU_LOCAL_SIZE = 128 };
 
 void kernel_build_options(char *options, size_t size, tl_u32 estimator, tl_u32 profile_kind,
                           tl_u32 sampling, int lanes)
@@ -37,9 +39,10 @@ static size_t choose_local_size(const struct cl_target *target, cl_kernel kernel
     size_t limit = 0;
     CL_CHECK(clGetKernelWorkGroupInfo(kernel, target->device, CL_KERNEL_WORK_GROUP_SIZE,
                                       sizeof limit, &limit, NULL));
-    size_t local = requested > 0 ? (size_t)requested
-                   : lanes > 0   ? LANES_LOCAL_SIZE
-                                 : SIMPLE_LOCAL_SIZE;
+    size_t local = requested > 0                       ? (size_t)requested
+                   : target->type & CL_DEVICE_TYPE_GPU ? GPU_LOCAL_SIZE
+                   : lanes > 0                         ? CPU_LANES_LOCAL_SIZE
+                                                       : CPU_SIMPLE_LOCAL_SIZE;
     if (local > limit)
         local = limit;
     return local;
@@ -93,7 +96,7 @@ void run_on_device(const struct cl_target *target, const struct run_spec *spec, 
     size_t local = choose_local_size(target, kernel, spec->local_size, spec->lanes);
     size_t global = (count + local - 1) / local * local;
     struct progress progress;
-    progress_start(&progress, target->name, spec->quiet);
+    progress_start(&progress, spec->label ? spec->label : target->name, spec->quiet);
     double start = monotonic_seconds(); /* launches only: the build is a one-off cost */
     tl_u64 chunks = spec->batch_chunks > 0 ? (tl_u64)spec->batch_chunks : 1;
     int launches = 0;

@@ -9,6 +9,7 @@
 #include "runner.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 int plane_request_lanes(const struct plane_request *r, const struct cl_target *target)
@@ -52,6 +53,8 @@ static void load_profile(const struct plane_request *r, struct profile *profile)
                        profile->name);
 }
 
+static const double MU_C_LIMIT = 700.0;
+
 /* Axes default to 0:mu_max; every pixel-centre mubar must be positive. */
 static struct plane make_plane(const struct plane_request *r, const struct profile *profile)
 {
@@ -66,6 +69,11 @@ static struct plane make_plane(const struct plane_request *r, const struct profi
         tl_usage_error("--mubar %g:%g puts the first pixel at mubar = %g, but mubar must be > 0; "
                        "raise LO",
                        plane.mubar.lo, plane.mubar.hi, plane_mubar(&plane, 0));
+    /* Each sample carries exp(-mu_c) in double: it must neither overflow nor vanish. */
+    if (plane.mu_c.lo < -MU_C_LIMIT || plane.mu_c.hi > MU_C_LIMIT)
+        tl_usage_error("--mu-c %g:%g leaves the range -%g:%g, where exp(-mu_c) is a double; "
+                       "narrow the axis",
+                       plane.mu_c.lo, plane.mu_c.hi, MU_C_LIMIT, MU_C_LIMIT);
     return plane;
 }
 
@@ -102,6 +110,8 @@ void plane_job_render(struct plane_job *job, const struct cl_target *target)
     result.estimator_name = r->sampling == TL_SAMPLING_POISSON ? "rrt (poisson)" : "rrt (tracking)";
     result.device_name = target->name;
 
+    char label[300];
+    snprintf(label, sizeof label, "tracklab: %s T=%.4g", job->profile.name, result.transmittance);
     struct run_spec spec = {.profile = &job->profile,
                             .configs = result.configs,
                             .config_count = plane_size(&job->plane),
@@ -113,7 +123,8 @@ void plane_job_render(struct plane_job *job, const struct cl_target *target)
                             .shift = result.reference[0].mean,
                             .batch_chunks = r->batch_chunks,
                             .local_size = r->local_size,
-                            .quiet = r->quiet};
+                            .quiet = r->quiet,
+                            .label = label};
     run_on_device(target, &spec, result.stats, &result.totals);
     write_outputs(r, &result);
     plane_result_report(&result, r->quiet);

@@ -17,7 +17,7 @@
     "                           uniform points: the same distribution\n"                           \
     "  --lanes auto|0|1|4|8|16  samples in flight per work-item (default auto: 16 on CPU\n"        \
     "                           devices, 1 on GPUs); 0 runs the simple one-sample kernel\n"        \
-    "  --local-size N           OpenCL work-group size (default 64 simple, 1 lanes)\n"             \
+    "  --local-size N           work-group size (default: CPU 64 simple, 1 lanes; GPU 128)\n"      \
     "  --quiet                  no progress or summary lines\n"
 
 struct run_options {

@@ -16,12 +16,13 @@ struct run_spec {
     tl_u64 samples; /* per configuration */
     tl_u32 seed;
     tl_u32 estimator;
-    tl_u32 sampling;  /* TL_SAMPLING_* */
-    int lanes;        /* samples in flight per work-item: 0 the simple kernel, else 1,4,8,16 */
-    double shift;     /* the analytic mean: samples are summed about it */
-    int batch_chunks; /* chunks of TL_CHUNK_SAMPLES per launch; 0 adapts to the device */
-    int local_size;   /* work-group size; 0 chooses */
-    int quiet;        /* no progress lines */
+    tl_u32 sampling;   /* TL_SAMPLING_* */
+    int lanes;         /* samples in flight per work-item: 0 the simple kernel, else 1,4,8,16 */
+    double shift;      /* the analytic mean: samples are summed about it */
+    int batch_chunks;  /* chunks of TL_CHUNK_SAMPLES per launch; 0 adapts to the device */
+    int local_size;    /* work-group size; 0 chooses */
+    int quiet;         /* no progress lines */
+    const char *label; /* names the run in progress lines */
 };
 
 struct run_totals {

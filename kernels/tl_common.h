@@ -47,8 +47,8 @@ typedef uint64_t tl_u64;
 /* The Poisson count draws its uniforms from its own stream: key (seed, stream | this). */
 #define TL_COUNT_STREAM 0x80000000u
 
-/* A Poisson count is drawn by inversion in pieces of mean at most this, so that
- * exp(-mean) stays a normal float. */
+/* A Poisson count is drawn by inversion in pieces of mean at most this, which keeps
+ * exp(-mean) and the sum of the CDF far from the ends of the double range. */
 #define TL_POISSON_PIECE_MEAN 64.0f
 
 /* One configuration of the estimator. weight_scale is exp(-mu_c * d), computed in double on

@@ -17,6 +17,7 @@ expect_status 2 "--mubar '2:1' needs LO < HI" -- $r --mubar 2:1
 expect_status 2 "--mubar 'a:1' is not a finite number" -- $r --mubar a:1
 expect_status 2 "mubar must be > 0" -- $r --mubar -4:1
 expect_status 2 "--mu-c 'nan:1' is not a finite number" -- $r --mu-c nan:1
+expect_status 2 "--mu-c -800:1 leaves the range -700:700" -- $r --mu-c -800:1
 expect_status 2 "--size '0x4' must be a whole number from 1" -- $r --size 0x4
 expect_status 2 "--size '4x' must be WIDTHxHEIGHT" -- $r --size 4x
 expect_status 2 "--size '4by4' must be WIDTHxHEIGHT" -- $r --size 4by4

@@ -40,14 +40,16 @@ TL_FUNC tl_u32 tl_poisson_pieces(float mean)
     return (tl_u32)(mean / TL_POISSON_PIECE_MEAN) + 1u;
 }
 
-/* Poisson(piece_mean) by inversion of one uniform u in (0, 1]. */
-TL_FUNC tl_u32 tl_poisson_inverse(float piece_mean, float u)
+/* Poisson(piece_mean) by inversion of one uniform u in (0, 1]. In double: a count sits on
+ * a step of the inverse CDF, and float rounding (a device exp one ulp off the host's)
+ * would move samples across steps, so that device and host disagree on whole samples. */
+TL_FUNC tl_u32 tl_poisson_inverse(double piece_mean, float u)
 {
-    float p = TL_EXP(-piece_mean), cdf = p;
+    double p = exp(-piece_mean), cdf = p;
     tl_u32 k = 0;
-    while (u > cdf && p > 0.0f) {
+    while ((double)u > cdf && p > 0.0) {
         k++;
-        p *= piece_mean / (float)k;
+        p *= piece_mean / (double)k;
         cdf += p;
     }
     return k;
@@ -60,7 +62,8 @@ TL_FUNC tl_sample tl_rrt_sample_poisson(const tl_profile *profile, float mubar, 
 {
     tl_u32 pieces = tl_poisson_pieces(mubar), count = 0;
     for (tl_u32 i = 0; i < pieces; i++)
-        count += tl_poisson_inverse(mubar / (float)pieces, tl_rng_uniform_open0(count_rng));
+        count += tl_poisson_inverse((double)mubar / (double)pieces,
+                                    tl_rng_uniform_open0(count_rng));
     float step_scale = 1.0f / mubar;
     tl_sample s = {1.0f, count};
     for (tl_u32 i = 0; i < count; i++) {

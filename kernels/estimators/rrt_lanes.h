@@ -33,7 +33,7 @@ TL_FUNC tl_vuint tl_lanes_poisson(float mean, tl_vint wanted, tl_u32 seed, tl_u3
                                   tl_vuint sample_low, tl_u32 sample_high)
 {
     tl_u32 pieces = tl_poisson_pieces(mean);
-    float piece_mean = mean / (float)pieces, first = TL_EXP(-piece_mean);
+    double piece_mean = (double)mean / (double)pieces, first = exp(-piece_mean);
     tl_vuint total = 0u, words[4];
     for (tl_u32 piece = 0; piece < pieces; piece++) {
         if (piece % 4u == 0u) {
@@ -43,15 +43,16 @@ TL_FUNC tl_vuint tl_lanes_poisson(float mean, tl_vint wanted, tl_u32 seed, tl_u3
             words[3] = piece / 4u;
             tl_philox_lanes(words, seed, TL_ESTIMATOR_RRT | TL_COUNT_STREAM);
         }
-        tl_vfloat u = tl_lanes_uniform_open0(words[piece % 4u]);
-        tl_vfloat p = first, cdf = first;
+        tl_vdouble u = TL_TO_DOUBLE(tl_lanes_uniform_open0(words[piece % 4u]));
+        tl_vdouble p = first, cdf = first;
         tl_vuint k = 0u;
-        tl_vint going = wanted & TL_MASK(u > cdf);
+        tl_vint going = wanted & TL_TO_INT_MASK(TL_DMASK(u > cdf));
         while (TL_ANY(going)) {
+            tl_vlong going_wide = TL_TO_LONG_MASK(going);
             k += TL_ONES(going);
-            p = going ? p * (piece_mean / TL_TO_FLOAT(k)) : p;
-            cdf = going ? cdf + p : cdf;
-            going &= TL_MASK(u > cdf) & TL_MASK(p > 0.0f);
+            p = going_wide ? p * (piece_mean / TL_TO_DOUBLE(k)) : p;
+            cdf = going_wide ? cdf + p : cdf;
+            going &= TL_TO_INT_MASK(TL_DMASK(u > cdf) & TL_DMASK(p > 0.0));
         }
         total += k;
     }
