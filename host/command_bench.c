@@ -24,7 +24,7 @@ static const char BENCH_HELP[] =
     "Default workload: bump at T = 0.05, a 256x256 plane on the default axes, 1024 samples.\n"
     "\n"
     "  --profile NAME|FILE.csv  workload profile (default bump)\n"
-    "  --transmittance T        (default 0.05)\n"
+    "  --transmittance T|none   (default 0.05)\n"
     "  --repeat R               time each side R times and print the median (default 3)\n"
     "  --host-threads N         OpenMP threads for the C reference (default: all cores)\n"
     "  --size, --samples, --seed, --device, --sampling, --lanes, --local-size as for\n"
@@ -123,9 +123,7 @@ int command_bench(int argc, char **argv)
         } else if (take_option(&args, "--profile", &value)) {
             request.profile_spec = value;
         } else if (take_option(&args, "--transmittance", &value)) {
-            request.transmittance = parse_real("--transmittance", value);
-            if (!(request.transmittance > 0.0 && request.transmittance < 1.0))
-                tl_usage_error("--transmittance %s must lie strictly between 0 and 1", value);
+            request.transmittance = parse_transmittance(value);
         } else if (take_option(&args, "--repeat", &value)) {
             repeat = (int)parse_count("--repeat", value, 1, 64);
         } else if (take_option(&args, "--host-threads", &value)) {
@@ -137,19 +135,18 @@ int command_bench(int argc, char **argv)
     if (host_threads > 0)
         omp_set_num_threads(host_threads);
 
-    struct profile profile;
-    profile_load(&profile, request.profile_spec);
-    profile_scale_to_transmittance(&profile, request.transmittance);
-    struct plane plane = {
-        request.width, request.height, {0.0, profile.mu_max}, {0.0, profile.mu_max}};
+    struct plane_job job;
+    plane_job_prepare(&job, &request);
+    const struct profile *profile = &job.profile;
+    const struct plane *plane = &job.plane;
     struct plane_result result;
-    plane_result_init(&result, &plane, &profile, request.samples);
+    plane_result_init(&result, plane, profile, request.samples);
 
     struct cl_target target;
     cl_choose_device(run.device_spec, &target);
-    struct run_spec spec = {.profile = &profile,
+    struct run_spec spec = {.profile = profile,
                             .configs = result.configs,
-                            .config_count = plane_size(&plane),
+                            .config_count = plane_size(plane),
                             .samples = request.samples,
                             .seed = request.seed,
                             .estimator = TL_ESTIMATOR_RRT,
@@ -160,7 +157,7 @@ int command_bench(int argc, char **argv)
                             .quiet = 1};
 
     printf("workload: %s T=%g, %dx%d plane, %llu samples per configuration, seed %u\n",
-           profile.name, request.transmittance, plane.width, plane.height,
+           profile->name, exp(-profile->depth), plane->width, plane->height,
            (unsigned long long)request.samples, request.seed);
     printf("kernel:   [%d] %s (%s), %s, sampling %s\n", target.index, target.name,
            target.platform_name, spec.lanes > 0 ? "lanes kernel" : "simple kernel",
@@ -169,7 +166,7 @@ int command_bench(int argc, char **argv)
         printf("          %d lanes per work-item\n", spec.lanes);
     printf("host:     scalar C, OpenMP, %d threads\n", omp_get_max_threads());
 
-    size_t bytes = (size_t)plane_size(&plane) * sizeof(tl_stats);
+    size_t bytes = (size_t)plane_size(plane) * sizeof(tl_stats);
     struct bench_side kernel = {.label = "kernel", .stats = malloc(bytes)};
     struct bench_side host = {.label = "host", .stats = malloc(bytes)};
     if (!kernel.stats || !host.stats)
@@ -191,6 +188,6 @@ int command_bench(int argc, char **argv)
     free(kernel.stats);
     free(host.stats);
     plane_result_free(&result);
-    profile_free(&profile);
+    profile_free(&job.profile);
     return ok ? TL_EXIT_OK : TL_EXIT_RUNTIME;
 }

@@ -28,16 +28,6 @@ static const char RENDER_HELP[] =
     "                           bounding line yellow, non-negative-weights line "
     "white)\n" RUN_OPTIONS_HELP;
 
-static double parse_transmittance(const char *text)
-{
-    if (strcmp(text, "none") == 0)
-        return 0.0;
-    double t = parse_real("--transmittance", text);
-    if (!(t > 0.0 && t < 1.0))
-        tl_usage_error("--transmittance %s must lie strictly between 0 and 1 (or be 'none')", text);
-    return t;
-}
-
 int command_render(int argc, char **argv)
 {
     struct plane_request request;

@@ -79,6 +79,16 @@ uint64_t parse_count(const char *option, const char *text, uint64_t min, uint64_
     return parse_count_part(option, text, text, min, max);
 }
 
+double parse_transmittance(const char *text)
+{
+    if (strcmp(text, "none") == 0)
+        return 0.0;
+    double t = parse_real("--transmittance", text);
+    if (!(t > 0.0 && t < 1.0))
+        tl_usage_error("--transmittance %s must lie strictly between 0 and 1 (or be 'none')", text);
+    return t;
+}
+
 /* Splits "A<separator>B" into a copy of A and a pointer to B; NULL if malformed. */
 static const char *split_pair(const char *text, char separator, char *first, size_t size)
 {

@@ -26,6 +26,8 @@ void reject_argument(const struct arguments *args);
 double parse_real(const char *option, const char *text);
 uint64_t parse_count(const char *option, const char *text, uint64_t min, uint64_t max);
 struct axis_range parse_range(const char *option, const char *text);
+/* 0 < T < 1, or "none" (returned as 0: keep a CSV profile's values). */
+double parse_transmittance(const char *text);
 void parse_size(const char *option, const char *text, int *width, int *height);
 
 #endif
