@@ -80,7 +80,16 @@ typedef TL_CAT(long, TL_LANES) tl_vlong;
 #endif
 #endif
 
+#if TL_LANES == 1
 TL_DEFINE_PHILOX(tl_philox_lanes, tl_vuint, mul_hi)
+#else
+/* mul_hi on 32-bit vectors through one 64-bit multiply per lane, which x86 vector units
+ * do natively (vpmuludq); PoCL's mul_hi for uint16 is slower. */
+#define TL_WIDE_MUL_HI(a, b)                                                                       \
+    TL_CAT(convert_uint, TL_LANES)                                                                 \
+    ((TL_CAT(convert_ulong, TL_LANES)(a) * TL_CAT(convert_ulong, TL_LANES)(b)) >> 32)
+TL_DEFINE_PHILOX(tl_philox_lanes, tl_vuint, TL_WIDE_MUL_HI)
+#endif
 
 /* (0, 1] uniforms from 32-bit words, as tl_rng_uniform_open0 does for one. */
 TL_FUNC tl_vfloat tl_lanes_uniform_open0(tl_vuint bits)

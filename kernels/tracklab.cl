@@ -49,3 +49,26 @@ __kernel void tl_layout(__global tl_u32 *out)
     out[8] = TL_OFFSET(s, mean);
     out[9] = TL_OFFSET(s, m2);
 }
+
+#if TL_LANES > 0
+/* Philox on lanes for a test: work-item i, lane l computes counter (i, i * TL_LANES + l,
+ * ~i, l) with key (k0, k1) and writes the four words to out[4 * (i * TL_LANES + l) + w]. */
+__kernel void tl_philox_check(__global tl_u32 *out, tl_u32 k0, tl_u32 k1)
+{
+    tl_u32 i = (tl_u32)get_global_id(0);
+    tl_vuint words[4] = {i, i * TL_LANES + TL_LANE_INDEX, ~i, TL_LANE_INDEX};
+    tl_philox_lanes(words, k0, k1);
+    tl_u32 w0[TL_LANES], w1[TL_LANES], w2[TL_LANES], w3[TL_LANES];
+    TL_VSTORE(words[0], w0);
+    TL_VSTORE(words[1], w1);
+    TL_VSTORE(words[2], w2);
+    TL_VSTORE(words[3], w3);
+    for (int l = 0; l < TL_LANES; l++) {
+        __global tl_u32 *o = out + 4 * (i * TL_LANES + l);
+        o[0] = w0[l];
+        o[1] = w1[l];
+        o[2] = w2[l];
+        o[3] = w3[l];
+    }
+}
+#endif

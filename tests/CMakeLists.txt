@@ -17,6 +17,7 @@ tracklab_unit_test(test_layout)
 tracklab_unit_test(test_exr_writer)
 tracklab_unit_test(test_png_preview)
 tracklab_unit_test(test_philox_lanes)
+tracklab_unit_test(test_philox_device)
 add_executable(test_exr_matches_csv test_exr_matches_csv.c csv_table.c)
 target_link_libraries(test_exr_matches_csv PRIVATE tracklab_core)
 

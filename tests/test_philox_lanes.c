@@ -1,7 +1,8 @@
 /* The lanes kernel computes Philox4x32-10 itself, on vectors (kernels/tl_lanes.h); it must
  * be Random123's philox4x32 exactly, word for word, or the two kernels would sample
  * different numbers. The same macro, instantiated here for one 32-bit lane, is checked
- * against Random123 over counters and keys that exercise every word. */
+ * against Random123 over counters and keys that exercise every word; test_philox_device
+ * checks what the device compiles, vector multiplies included. */
 #include "check.h"
 
 #include "../kernels/tl_lanes.h"
