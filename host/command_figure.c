@@ -3,6 +3,7 @@
 #include "cl_device.h"
 #include "fail.h"
 #include "options.h"
+#include "progress.h"
 #include "profile.h"
 #include "render.h"
 #include "run_options.h"
@@ -43,6 +44,7 @@ static void make_directory(const char *dir)
 
 int command_figure(int argc, char **argv)
 {
+    double start = monotonic_seconds();
     struct plane_request base;
     plane_request_defaults(&base);
     base.samples = FIGURE_SAMPLES;
@@ -87,5 +89,7 @@ int command_figure(int argc, char **argv)
             plane_job_render(&job, &target);
         }
     }
+    if (!base.quiet)
+        report_resources(start);
     return TL_EXIT_OK;
 }

@@ -3,6 +3,7 @@
 #include "cl_device.h"
 #include "fail.h"
 #include "options.h"
+#include "progress.h"
 #include "render.h"
 #include "run_options.h"
 
@@ -30,6 +31,7 @@ static const char RENDER_HELP[] =
 
 int command_render(int argc, char **argv)
 {
+    double start = monotonic_seconds();
     struct plane_request request;
     plane_request_defaults(&request);
     struct run_options run = {0};
@@ -73,6 +75,8 @@ int command_render(int argc, char **argv)
         fprintf(stderr, "tracklab: device [%d] %s (%s)\n", target.index, target.name,
                 target.platform_name);
     plane_job_render(&job, &target);
+    if (!request.quiet)
+        report_resources(start);
     return TL_EXIT_OK;
 }
 

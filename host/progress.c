@@ -2,6 +2,7 @@
 #include "progress.h"
 
 #include <stdio.h>
+#include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -37,6 +38,16 @@ void progress_update(struct progress *p, double fraction, double samples_done)
             eta, p->on_terminal ? "\033[K" : "\n");
     fflush(stderr);
     p->shown = 1;
+}
+
+void report_resources(double start_seconds)
+{
+    struct rusage usage;
+    getrusage(RUSAGE_SELF, &usage);
+    double cpu = (double)usage.ru_utime.tv_sec + 1e-6 * (double)usage.ru_utime.tv_usec +
+                 (double)usage.ru_stime.tv_sec + 1e-6 * (double)usage.ru_stime.tv_usec;
+    fprintf(stderr, "tracklab: real %.2f s, CPU %.2f s, peak RSS %.1f MB\n",
+            monotonic_seconds() - start_seconds, cpu, (double)usage.ru_maxrss / 1024.0);
 }
 
 void progress_finish(struct progress *p)

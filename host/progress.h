@@ -18,4 +18,8 @@ void progress_update(struct progress *progress, double fraction, double samples_
 /* Ends the rewritten line, if any. */
 void progress_finish(struct progress *progress);
 
+/* The closing line users grep out of cluster logs: real time since start_seconds
+ * (monotonic_seconds), CPU time and peak memory of the process. */
+void report_resources(double start_seconds);
+
 #endif
