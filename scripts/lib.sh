@@ -30,7 +30,7 @@ install_packages() {
         sudo=(sudo)
     fi
     "${sudo[@]}" apt-get update -qq &&
-        DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
+        DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq \
             "${missing[@]}" >/dev/null
 }
 
