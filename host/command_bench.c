@@ -92,10 +92,12 @@ static int check_agreement(const struct plane_result *r, const tl_stats *a, cons
             worst_index = i;
         }
     }
-    int ix = worst_index % r->plane.width, iy = worst_index / r->plane.width;
     printf("kernel vs host means: largest |z| = %.3g over the %d of %d configurations with a "
            "nearly normal mean %s\n",
            worst, compared, count, worst < 5.0 ? "ok" : "MISMATCH");
+    if (compared == 0)
+        return 1; /* nothing to compare: the lookup checks still apply */
+    int ix = worst_index % r->plane.width, iy = worst_index / r->plane.width;
     printf("  at ix=%d iy=%d (mubar %.6g, mu_c %.6g): means %.10g and %.10g, %llu and %llu "
            "samples\n",
            ix, iy, plane_mubar(&r->plane, ix), plane_mu_c(&r->plane, iy), a[worst_index].mean,

@@ -107,7 +107,13 @@ void plane_job_render(struct plane_job *job, const struct cl_target *target)
     result.transmittance = exp(-job->profile.depth);
     result.scaled = r->transmittance > 0.0;
     result.seed = r->seed;
-    result.estimator_name = r->sampling == TL_SAMPLING_POISSON ? "rrt (poisson)" : "rrt (tracking)";
+    /* The kernel variant changes the last bits of a result: record it with the estimator. */
+    int lanes = plane_request_lanes(r, target);
+    char estimator[64];
+    snprintf(estimator, sizeof estimator, "rrt, %s sampling, %s kernel (%d lanes)",
+             r->sampling == TL_SAMPLING_POISSON ? "poisson" : "tracking",
+             lanes > 0 ? "lanes" : "simple", lanes > 0 ? lanes : 1);
+    result.estimator_name = estimator;
     result.device_name = target->name;
 
     char label[300];
@@ -119,7 +125,7 @@ void plane_job_render(struct plane_job *job, const struct cl_target *target)
                             .seed = r->seed,
                             .estimator = TL_ESTIMATOR_RRT,
                             .sampling = r->sampling,
-                            .lanes = plane_request_lanes(r, target),
+                            .lanes = lanes,
                             .shift = result.reference[0].mean,
                             .batch_chunks = r->batch_chunks,
                             .local_size = r->local_size,

@@ -62,8 +62,8 @@ TL_FUNC tl_sample tl_rrt_sample_poisson(const tl_profile *profile, float mubar, 
 {
     tl_u32 pieces = tl_poisson_pieces(mubar), count = 0;
     for (tl_u32 i = 0; i < pieces; i++)
-        count += tl_poisson_inverse((double)mubar / (double)pieces,
-                                    tl_rng_uniform_open0(count_rng));
+        count +=
+            tl_poisson_inverse((double)mubar / (double)pieces, tl_rng_uniform_open0(count_rng));
     float step_scale = 1.0f / mubar;
     tl_sample s = {1.0f, count};
     for (tl_u32 i = 0; i < count; i++) {

@@ -1,7 +1,8 @@
 /* Residual ratio tracking on TL_LANES samples of one configuration at once (device only).
  *
- * Each lane runs one sample; a lane whose sample ends starts the next one of the chunk
- * (lane l takes samples l, l + TL_LANES, ...), so lanes do not wait for each other. Every
+ * Each lane runs one sample; a lane whose sample ends starts its next one of the chunk at
+ * once (lane l takes samples l, l + TL_LANES, ...), so lanes wait for each other only when
+ * the chunk runs out (no measurable loss: 4096-sample chunks ran no faster). Every
  * iteration makes one Philox call per lane and uses all four of its words: four tentative
  * collisions (tracking) or four points (Poisson form). The random numbers and the
  * arithmetic per sample are those of the scalar code in rrt.h, so both count the same
