@@ -81,6 +81,9 @@ typedef uint64_t tl_u64;
         tl_u32 poisson_first;  /* this configuration's Poisson thresholds (TL_SAMPLING_POISSON) */ \
         tl_u32 poisson_pieces; /* the count is a sum of this many Poisson(mean / pieces) */        \
         tl_u32 max_points;     /* a sample that needs more points is stopped and counted */        \
+        tl_u32 profile_first;  /* its profile's values in the profile buffer (tl_profile.h) */     \
+        tl_u32 knot_count;     /* and that profile's knots */                                      \
+        tl_u32 reserved[2];    /* keeps param 16-byte aligned */                                   \
         real param[TL_MAX_PARAMS];                                                                 \
         real shift; /* the expected weight: samples are summed as weight - shift */                \
         real padding[3];                                                                           \
@@ -126,9 +129,8 @@ typedef struct {
     tl_u32 seed;
     tl_u32 stream;
     tl_u32 profile_kind;
-    tl_u32 knot_count;
     tl_u32 loop_check; /* 2: the trips of the loop that tells whether any loop was cut */
-    tl_u32 padding;
+    tl_u32 padding[2];
 } tl_launch;
 
 /* Some drivers cap the loop iterations of a work-item (Mesa's llvmpipe: 65535 in all, every

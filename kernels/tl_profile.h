@@ -18,7 +18,8 @@
 #define TL_PROFILE_KIND_COUNT 10u
 
 /* mu(z) = scale * g(z); for a table, g interpolates the knots. The device reads scale and
- * the knots from one buffer: [scale, z_0 .. z_n-1, g_0 .. g_n-1]. */
+ * the knots from one buffer: [scale, z_0 .. z_n-1, g_0 .. g_n-1], one such run of values per
+ * profile (an image run has one per ray; each configuration names the start of its own). */
 typedef struct {
     tl_u32 kind;
     tl_u32 knot_count;
@@ -26,6 +27,13 @@ typedef struct {
     TL_GLOBAL const tl_real *knot_z; /* strictly increasing, from 0 to 1 */
     TL_GLOBAL const tl_real *knot_g;
 } tl_profile;
+
+/* The profile whose values start at data: [scale, z_0 .. z_n-1, g_0 .. g_n-1]. */
+TL_FUNC tl_profile tl_profile_at(tl_u32 kind, tl_u32 knot_count, TL_GLOBAL const tl_real *data)
+{
+    tl_profile p = {kind, knot_count, data[0], data + 1, data + 1 + knot_count};
+    return p;
+}
 
 /* The built-in shapes g(z), defined once for any real type: the kernel evaluates them on
  * lanes of its precision, the host integrates the double version for the references. The

@@ -47,9 +47,9 @@ __kernel void tl_estimate(__global const tl_config *configs, __global const tl_r
     tl_u32 c = group / launch.pieces * width + (tl_u32)get_local_id(0);
     if (c >= launch.config_count || k >= launch.chunk_count)
         return;
-    tl_profile profile = {launch.profile_kind, launch.knot_count, profile_data[0], profile_data + 1,
-                          profile_data + 1 + launch.knot_count};
     const __global tl_config *config = &configs[launch.config_first + c];
+    tl_profile profile = tl_profile_at(launch.profile_kind, config->knot_count,
+                                       profile_data + config->profile_first);
     tl_u32 piece_samples = tl_piece_samples(config->max_points, launch.loop_budget);
     /* Pieces past this configuration's last run no samples: an empty record. */
     tl_u64 begin =
@@ -89,10 +89,11 @@ __kernel void tl_layout(__global tl_u32 *out)
     out[10] = (tl_u32)sizeof(tl_launch);
     out[11] = TL_OFFSET(l, sample_end);
     out[12] = TL_OFFSET(l, config_count);
-    out[13] = TL_OFFSET(l, knot_count);
+    out[13] = TL_OFFSET(l, profile_kind);
     out[14] = TL_OFFSET(l, loop_budget);
     out[15] = TL_OFFSET(l, loop_check);
     out[16] = TL_OFFSET(k, complete);
+    out[17] = TL_OFFSET(c, profile_first);
 }
 
 /* Philox on lanes for a test: work-item i, lane l computes counter (i, i * TL_LANES + l,

@@ -200,7 +200,7 @@ static void launch(struct device_runner *r, int use_double, int first, int count
     int pieces = r->pieces[use_double];
     size_t records = (size_t)count * (size_t)chunk_count * (size_t)pieces;
     ensure_chunk_buffer(r, records);
-    tl_launch args = launch_template(r->setup, c);
+    tl_launch args = launch_template(r->setup);
     args.sample_begin = sample_begin;
     args.config_first = (tl_u32)first;
     args.config_count = (tl_u32)count;

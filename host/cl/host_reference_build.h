@@ -29,8 +29,6 @@ void HOST_REFERENCE_RUN(const struct run_setup *setup, const struct config_class
         if (drivers[i].id == id)
             run = drivers[i].run;
     const tl_real *data = c->profile;
-    tl_profile profile = {setup->run->profile.kind, (tl_u32)c->knot_count, data[0], data + 1,
-                          data + 1 + c->knot_count};
     const tl_config *records = (const tl_config *)c->records + first;
     const struct run_definition *r = setup->run;
     long pairs = (long)count * chunk_count;
@@ -40,6 +38,8 @@ void HOST_REFERENCE_RUN(const struct run_setup *setup, const struct config_class
         uint64_t begin = sample_begin + (uint64_t)k * TL_CHUNK_SAMPLES;
         uint64_t rest = r->sample_end > begin ? r->sample_end - begin : 0;
         tl_u32 size = rest < TL_CHUNK_SAMPLES ? (tl_u32)rest : TL_CHUNK_SAMPLES;
+        tl_profile profile = tl_profile_at(setup->run->profile.kind, records[m].knot_count,
+                                           data + records[m].profile_first);
         run(&chunks[p], &records[m], &profile, setup->poisson.words, r->seed, r->stream,
             r->sampling, begin, size);
     }

@@ -6,9 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FILL_RECORD(record, c, real)                                                               \
+#define FILL_RECORD(record, c, real, first, knots)                                                 \
     do {                                                                                           \
         (record)->index = (tl_u32)(c)->index;                                                      \
+        (record)->profile_first = (first);                                                         \
+        (record)->knot_count = (knots);                                                            \
         (record)->poisson_first = (c)->poisson_first;                                              \
         (record)->poisson_pieces = (c)->poisson_pieces;                                            \
         (record)->max_points = (tl_u32)(c)->points_quantile;                                       \
@@ -16,6 +18,31 @@
             (record)->param[p] = (real)(c)->kernel_params[p];                                      \
         (record)->shift = (real)(c)->shift;                                                        \
     } while (0)
+
+/* Appends a profile's kernel values to the class's buffer; returns where they start. */
+static tl_u32 append_profile(struct config_class *c, const struct profile *p, size_t *capacity,
+                             tl_u32 *knots)
+{
+    int values, count;
+    void *data = profile_kernel_data(p, c->use_double, &values, &count);
+    size_t size = c->use_double ? sizeof(double) : sizeof(float);
+    if ((size_t)c->profile_values + (size_t)values > UINT32_MAX)
+        tl_usage_error("the rays' profiles need more than 2^32 values: use a smaller --size");
+    if ((size_t)(c->profile_values + values) > *capacity) {
+        *capacity = 2 * (size_t)(c->profile_values + values);
+        c->profile = realloc(c->profile, *capacity * size);
+        if (!c->profile)
+            tl_runtime_error("out of memory for the rays' profiles");
+    }
+    memcpy((char *)c->profile + (size_t)c->profile_values * size, data, (size_t)values * size);
+    free(data);
+    tl_u32 first = (tl_u32)c->profile_values;
+    c->profile_values += values;
+    if (count > c->knot_count)
+        c->knot_count = count;
+    *knots = (tl_u32)count;
+    return first;
+}
 
 void config_classes_build(struct config_class classes[2], const struct run_setup *s)
 {
@@ -28,17 +55,27 @@ void config_classes_build(struct config_class classes[2], const struct run_setup
         c->records = calloc((size_t)s->count, c->record_size);
         if (!c->members || !c->records)
             tl_runtime_error("out of memory for %d configurations", s->count);
+        /* A plane run's configurations share the run's profile; an image run's each read
+         * their own ray. Empty rays run nothing and are in no class. */
+        size_t capacity = 0;
+        tl_u32 shared_first = 0, shared_knots = 0;
+        if (!s->run->rays)
+            shared_first = append_profile(c, &s->run->profile, &capacity, &shared_knots);
         for (int i = 0; i < s->count; i++) {
             const struct config_setup *setup = &s->configs[i];
-            if (setup->use_double != d)
+            if (setup->use_double != d || setup->empty)
                 continue;
+            tl_u32 first = shared_first, knots = shared_knots;
+            if (s->run->rays)
+                first = append_profile(c, setup->context.profile, &capacity, &knots);
             if (d)
-                FILL_RECORD((tl_config_f64 *)c->records + c->count, setup, double);
+                FILL_RECORD((tl_config_f64 *)c->records + c->count, setup, double, first, knots);
             else
-                FILL_RECORD((tl_config_f32 *)c->records + c->count, setup, float);
+                FILL_RECORD((tl_config_f32 *)c->records + c->count, setup, float, first, knots);
             c->members[c->count++] = i;
         }
-        c->profile = profile_kernel_data(&s->run->profile, d, &c->profile_values, &c->knot_count);
+        if (c->profile_values == 0) /* OpenCL buffers cannot be empty */
+            append_profile(c, &s->run->profile, &capacity, &shared_knots);
     }
 }
 
@@ -118,7 +155,7 @@ int chunks_to_moments(const struct config_class *c, const struct run_setup *s, i
     return incomplete;
 }
 
-tl_launch launch_template(const struct run_setup *s, const struct config_class *c)
+tl_launch launch_template(const struct run_setup *s)
 {
     tl_launch launch;
     memset(&launch, 0, sizeof launch);
@@ -126,7 +163,6 @@ tl_launch launch_template(const struct run_setup *s, const struct config_class *
     launch.seed = s->run->seed;
     launch.stream = s->run->stream;
     launch.profile_kind = s->run->profile.kind;
-    launch.knot_count = (tl_u32)c->knot_count;
     launch.loop_budget = UINT64_MAX;
     launch.pieces = 1u;
     launch.loop_check = 2u;

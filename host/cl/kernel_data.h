@@ -16,8 +16,9 @@ struct config_class {
     int *members;  /* indices into setup->configs */
     void *records; /* tl_config_f32 or tl_config_f64, count of them */
     size_t record_size;
-    void *profile; /* the profile buffer in this precision */
-    int profile_values, knot_count;
+    void *profile; /* the members' profiles in this precision (tl_profile.h's layout) */
+    int profile_values;
+    int knot_count; /* the most knots of any of them */
 };
 
 /* Both classes of a setup (either may be empty). */
@@ -39,6 +40,6 @@ int chunks_to_moments(const struct config_class *c, const struct run_setup *setu
 int config_class_pieces(const struct config_class *c, tl_u64 loop_budget);
 
 /* The tl_launch of a run: everything but the chunk range and the count. */
-tl_launch launch_template(const struct run_setup *setup, const struct config_class *c);
+tl_launch launch_template(const struct run_setup *setup);
 
 #endif

@@ -120,6 +120,26 @@ static void run_round(struct round_work *w, struct device_runner *runners, int r
         pthread_join(threads[r], NULL);
 }
 
+/* The chunks of the configurations that run nothing (empty rays: every value 1 exactly, no
+ * lookup), as the kernel would have reported them. */
+static void fill_empty(const struct run_setup *s, uint64_t sample_begin, int chunks,
+                       struct moments *round)
+{
+    static const double zero_sums[4] = {0.0, 0.0, 0.0, 0.0};
+    uint64_t end = s->run->sample_end;
+    for (int i = 0; i < s->count; i++) {
+        if (!s->configs[i].empty)
+            continue;
+        for (int k = 0; k < chunks; k++) {
+            uint64_t begin = sample_begin + (uint64_t)k * TL_CHUNK_SAMPLES;
+            uint64_t rest = end > begin ? end - begin : 0;
+            tl_u32 size = rest < TL_CHUNK_SAMPLES ? (tl_u32)rest : TL_CHUNK_SAMPLES;
+            moments_from_sums(&round[(size_t)i * (size_t)chunks + (size_t)k], size, 0, 0, 0,
+                              zero_sums, 1.0, 1.0);
+        }
+    }
+}
+
 void run_totals_of_state(const struct run_state *state, struct run_totals *totals)
 {
     totals->samples = totals->lookups = totals->nonfinite = totals->truncated = 0;
@@ -194,6 +214,7 @@ int run_loop(struct run_state *state, const struct run_setup *setup, struct devi
         work.sample_begin = state->next_sample;
         double round_start = monotonic_seconds();
         run_round(&work, runners, runner_count, workers);
+        fill_empty(setup, work.sample_begin, work.chunks, work.round);
         run_state_push(state, work.round, work.chunks);
         totals->rounds++;
         done_chunks += (uint64_t)work.chunks;
@@ -239,6 +260,7 @@ void run_loop_host(struct run_state *state, const struct run_setup *setup,
                    (size_t)chunks * sizeof *out);
     }
     totals->seconds = monotonic_seconds() - start;
+    fill_empty(setup, state->next_sample, chunks, round);
     run_state_push(state, round, chunks);
     run_totals_of_state(state, totals);
     totals->rounds = 1;

@@ -88,8 +88,7 @@ static double zscore(const struct result *r, int i, const struct moments *m)
 
 static double bias(const struct result *r, int i, const struct moments *m)
 {
-    (void)i;
-    return result_mean(m) - r->setup->context.transmittance;
+    return result_mean(m) - config(r, i)->context.transmittance;
 }
 
 static double bias_zscore(const struct result *r, int i, const struct moments *m)

@@ -44,9 +44,9 @@ double result_skewness(const struct moments *m)
     return (m->m3 / n) / pow(m->m2 / n, 1.5);
 }
 
-static double transmittance(const struct result *r)
+static double transmittance(const struct result *r, int i)
 {
-    return r->setup->context.transmittance;
+    return r->setup->configs[i].context.transmittance;
 }
 
 /* 1 / (error x cost), the error per sample at this run's budget of N samples: the variance,
@@ -57,11 +57,10 @@ static double transmittance(const struct result *r)
  * that never collides and always scores 1 look efficient. */
 double result_efficiency(const struct result *r, int i, const struct moments *m)
 {
-    (void)i;
     double variance = result_variance(m), cost = result_cost(m);
     double error = variance;
     if (!r->run->estimator->unbiased) {
-        double bias = result_mean(m) - transmittance(r);
+        double bias = result_mean(m) - transmittance(r, i);
         error = fmax(variance, (double)m->count * bias * bias);
     }
     return 1.0 / (error * cost);
@@ -70,7 +69,7 @@ double result_efficiency(const struct result *r, int i, const struct moments *m)
 double result_ref_efficiency(const struct result *r, int i)
 {
     const struct estimator_reference *ref = &r->setup->configs[i].reference;
-    double bias = ref->mean - transmittance(r);
+    double bias = ref->mean - transmittance(r, i);
     return 1.0 / ((ref->variance + bias * bias) * ref->cost);
 }
 
@@ -100,7 +99,7 @@ double result_zscore(const struct result *r, int i, const struct moments *m)
 
 double result_bias_zscore(const struct result *r, int i, const struct moments *m)
 {
-    return zscore_against(r, i, m, transmittance(r));
+    return zscore_against(r, i, m, transmittance(r, i));
 }
 
 int result_unmeasured(const struct result *r)
@@ -196,7 +195,9 @@ void result_init(struct result *r, const struct run_definition *run, const struc
     const struct estimator *e = run->estimator;
     const struct plane *p = &run->plane;
     double axes[4] = {p->x.lo, p->x.hi, p->has_y ? p->y.lo : 0.0, p->has_y ? p->y.hi : 1.0};
-    r->overlay_count = e->overlays ? e->overlays(&setup->context, axes, r->overlays) : 0;
+    /* An image's pixels are rays, not parameters: nothing to draw over them. */
+    r->overlay_count =
+        e->overlays && !run->rays ? e->overlays(&setup->context, axes, r->overlays) : 0;
 
     struct metadata *md = &r->metadata;
     metadata_init(md);

@@ -13,11 +13,18 @@ double run_transmittance(const struct run_definition *run)
     return exp(-run->profile.depth);
 }
 
+const struct profile *run_profile_at(const struct run_definition *run, int index)
+{
+    return run->rays ? &run->rays[index] : &run->profile;
+}
+
 void run_config_params(const struct run_definition *run, int ix, int iy,
                        double params[ESTIMATOR_MAX_PARAMS])
 {
     const struct estimator *e = run->estimator;
     memcpy(params, run->fixed, sizeof run->fixed);
+    if (run->rays)
+        return; /* an image: the pixels are rays, not parameters */
     params[e->x_param] = plane_x(&run->plane, ix);
     if (e->y_param >= 0)
         params[e->y_param] = plane_y(&run->plane, iy);
@@ -50,13 +57,27 @@ static void refuse(const struct run_definition *run, const struct config_setup *
 }
 
 /* Everything but the Poisson tables, which are shared and so built in order afterwards. */
+/* An empty ray's configuration: its one value is 1, so T, its mean and every sample are
+ * known exactly and nothing runs (run_loop.c fills its moments). */
+static void setup_empty(struct config_setup *c)
+{
+    struct estimator_reference *ref = &c->reference;
+    ref->mean = 1.0;
+    ref->variance = ref->cost = ref->relsd_variance = 0.0;
+    ref->log10_variance = -INFINITY;
+    ref->log_kurtosis = NAN;
+    c->shift = 1.0;
+    c->log_scale = 0.0;
+    c->use_double = 0;
+}
+
 static const char *setup_config(const struct run_setup *s, struct config_setup *c,
-                                const char *const profile_limit[2], int device_has_fp64,
+                                const char *const run_limit[2], int device_has_fp64,
                                 int closed_forms)
 {
     const struct run_definition *run = s->run;
     const struct estimator *e = run->estimator;
-    const struct estimator_context *ctx = &s->context;
+    const struct estimator_context *ctx = &c->context;
     double samples = (double)run->samples;
     e->kernel_params(ctx, c->params, run->sampling, c->kernel_params);
     c->log_scale = e->log_weight_scale ? e->log_weight_scale(c->params) : 0.0;
@@ -79,7 +100,8 @@ static const char *setup_config(const struct run_setup *s, struct config_setup *
         .points_quantile = c->points_quantile,
         .log_weight_bound = e->log_weight_bound(ctx, c->params, c->points_quantile),
         .rounding_gain = e->rounding_gain ? e->rounding_gain(ctx, c->params) : 1.0,
-        .profile_limit = {profile_limit[0], profile_limit[1]},
+        .profile_limit = {run->rays ? precision_profile_limit(ctx->profile, 0) : run_limit[0],
+                          run->rays ? precision_profile_limit(ctx->profile, 1) : run_limit[1]},
     };
     c->flags = e->flags ? e->flags(ctx, c->params) : 0u;
     const char *why;
@@ -104,11 +126,14 @@ static double check_work(const struct run_setup *s, int closed_forms)
     double costly_work = 0.0;
 #pragma omp parallel for schedule(dynamic, 16)
     for (int i = 0; i < s->count; i++) {
-        double params[ESTIMATOR_MAX_PARAMS];
-        run_config_params(run, t->x0 + i % tile_width, t->y0 + i / tile_width, params);
-        lookups[i] = e->expected_points(&s->context, params, run->sampling);
+        const struct config_setup *c = &s->configs[i];
+        if (c->empty) {
+            lookups[i] = 0.0;
+            continue;
+        }
+        lookups[i] = e->expected_points(&c->context, c->params, run->sampling);
         double work = closed_forms && e->reference && e->closed_form_work
-                          ? e->closed_form_work(&s->context, params, run->sampling)
+                          ? e->closed_form_work(&c->context, c->params, run->sampling)
                           : 0.0;
         if (!(work <= ESTIMATOR_MAX_CLOSED_FORM_WORK)) {
 #pragma omp critical
@@ -127,12 +152,10 @@ static double check_work(const struct run_setup *s, int closed_forms)
                        "than --max-lookups %.3g; give a larger --max-lookups to run it",
                        total, total / 1e8 / 3600.0, (double)run->max_lookups);
     if (costly >= 0) {
-        double params[ESTIMATOR_MAX_PARAMS];
         int ix = t->x0 + costly % tile_width, iy = t->y0 + costly / tile_width;
-        run_config_params(run, ix, iy, params);
         tl_usage_error("%s at pixel (%d, %d) (%s): its closed forms need about %.3g steps, more "
                        "than the %.3g a configuration may take; narrow the axes",
-                       e->name, ix, iy, describe_params(e, params), costly_work,
+                       e->name, ix, iy, describe_params(e, s->configs[costly].params), costly_work,
                        ESTIMATOR_MAX_CLOSED_FORM_WORK);
     }
     return total;
@@ -150,19 +173,35 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
     s->configs = calloc((size_t)s->count, sizeof *s->configs);
     if (!s->configs)
         tl_runtime_error("out of memory for %d configurations", s->count);
-    s->expected_lookups = check_work(s, closed_forms);
-    const char *profile_limit[2] = {precision_profile_limit(&run->profile, 0),
-                                    precision_profile_limit(&run->profile, 1)};
     int tile_width = t->x1 - t->x0;
-    int refused = -1;
-    char why[1200] = "";
-#pragma omp parallel for schedule(dynamic, 16)
     for (int i = 0; i < s->count; i++) {
         struct config_setup *c = &s->configs[i];
         int ix = t->x0 + i % tile_width, iy = t->y0 + i / tile_width;
         c->index = iy * run->plane.width + ix;
         run_config_params(run, ix, iy, c->params);
-        const char *limit = setup_config(s, c, profile_limit, device_has_fp64, closed_forms);
+        c->context.profile = run_profile_at(run, c->index);
+        c->context.transmittance = exp(-c->context.profile->depth);
+        c->empty = run->rays && !(c->context.profile->mu_max > 0.0);
+    }
+    s->expected_lookups = check_work(s, closed_forms);
+    /* Copied: precision_profile_limit's message lives in a per-thread slot. */
+    char limit_texts[2][512];
+    const char *run_limit[2] = {NULL, NULL};
+    for (int d = 0; d < 2 && !run->rays; d++) {
+        const char *limit = precision_profile_limit(&run->profile, d);
+        if (limit)
+            run_limit[d] = strcpy(limit_texts[d], limit);
+    }
+    int refused = -1;
+    char why[1200] = "";
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int i = 0; i < s->count; i++) {
+        struct config_setup *c = &s->configs[i];
+        if (c->empty) {
+            setup_empty(c);
+            continue;
+        }
+        const char *limit = setup_config(s, c, run_limit, device_has_fp64, closed_forms);
         if (limit) {
 #pragma omp critical
             if (refused < 0 || i < refused) {
@@ -178,7 +217,7 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
     for (int i = 0; i < s->count; i++) {
         struct config_setup *c = &s->configs[i];
         s->double_count += c->use_double;
-        if (run->sampling != TL_SAMPLING_POISSON)
+        if (run->sampling != TL_SAMPLING_POISSON || c->empty)
             continue;
         double mean = c->params[0]; /* mubar, the process's rate (core/estimator.h) */
         c->poisson_pieces = poisson_pieces(mean);

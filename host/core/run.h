@@ -18,6 +18,10 @@ struct run_definition {
     struct plane plane;
     struct tile tile; /* the configurations this run renders */
     struct profile profile;
+    /* An image run (a view of a volume): pixel (ix, iy) sees its own ray, rays[iy * width +
+     * ix], and every parameter is fixed; a ray of zero depth is empty (T = 1, nothing to
+     * run). NULL for a plane run, where every configuration sees `profile`. */
+    struct profile *rays;
     double target_transmittance; /* 0 where the profile's own values are kept */
     unsigned sampling;
     enum precision_policy precision;
@@ -30,6 +34,8 @@ struct run_definition {
 /* One configuration, host side. */
 struct config_setup {
     int index; /* in the whole plane: iy * width + ix */
+    struct estimator_context context; /* its medium */
+    int empty;                        /* its ray meets no density: T = 1 exactly, not run */
     double params[ESTIMATOR_MAX_PARAMS];
     double kernel_params[ESTIMATOR_MAX_PARAMS];
     double log_scale; /* Y = exp(log_scale) * weight */
@@ -44,7 +50,7 @@ struct config_setup {
 
 struct run_setup {
     const struct run_definition *run;
-    struct estimator_context context;
+    struct estimator_context context; /* the run's profile (an image run's densest ray) */
     int count; /* configurations of the tile, row by row */
     struct config_setup *configs;
     struct poisson_tables poisson;
@@ -69,5 +75,8 @@ void run_setup_free(struct run_setup *setup);
 
 /* The transmittance exp(-int mu) of the run's profile. */
 double run_transmittance(const struct run_definition *run);
+
+/* The profile plane pixel `index` sees. */
+const struct profile *run_profile_at(const struct run_definition *run, int index);
 
 #endif
