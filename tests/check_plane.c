@@ -19,6 +19,8 @@
  *   its precision + 4 u of double), as the program's zscore column does;
  * - variances, where the closed forms say the sample variance is close to normal (relsd and
  *   skewness of the sample variance below 0.1): within 5 predicted sd;
+ * - configurations known exactly (no cost, zero variance: an image's empty rays) measure
+ *   their expected mean exactly, no variance and no cost;
  * - elsewhere, with a closed-form variance, means are held to Chebyshev's bound P(|z| > k) <=
  *   1/k^2 with k chosen so that a correct estimator fails the plane with probability at most
  *   1%; without one, they are not tested (they are counted). */
@@ -66,13 +68,6 @@ static enum cost_kind cost_kind_of(const char *estimator, const char *sampling)
     return COST_UNTESTED;
 }
 
-/* The first parameter column (mubar for the collision-process estimators). */
-static const char *x_param_of(const struct csv_table *m)
-{
-    const char *x = csv_table_meta(m, "x_param");
-    return x ? x : "mubar";
-}
-
 static void check_analytic(const struct csv_table *m, int mrow, const struct csv_table *r, int rrow)
 {
     static const char *names[] = {"ix",
@@ -99,7 +94,7 @@ static void check_analytic(const struct csv_table *m, int mrow, const struct csv
 
 struct stats {
     int normal_means, z2_count, rounding_dominated, heavy, heavy_untested, normal_variances,
-        cost_checked;
+        cost_checked, exact;
     double z2_sum, worst_z, worst_heavy_z, worst_variance, worst_cost;
 };
 
@@ -159,6 +154,15 @@ int main(int argc, char **argv)
             has_reference ? value(&r, row, "ref_variance") : value(&m, mr, "ref_variance");
         double measured_var = value(&m, mr, "variance");
         double cost = value(&m, mr, "cost"), ref_cost = value(&m, mr, "ref_cost");
+        if (ref_cost == 0.0 && ref_var == 0.0) {
+            /* An image's empty ray: every value is 1 and nothing runs, exactly. */
+            CHECK(mean == expected && measured_var == 0.0 && cost == 0.0,
+                  "row %d: an exact configuration (no cost, no variance) measured mean %.17g, "
+                  "variance %.17g, cost %.17g",
+                  row, mean, measured_var, cost);
+            s.exact++;
+            continue;
+        }
         double unit =
             value(&m, mr, "precision") == 64 ? 1.1102230246251565e-16 : 5.960464477539063e-08;
         /* The program's rounding allowance, no smaller than the least model's: a roundoff per
@@ -181,7 +185,7 @@ int main(int argc, char **argv)
               "row %d: zscore column %.17g, recomputed %.17g", row, zscore, column_z);
 
         if (cost_kind != COST_UNTESTED) {
-            double mubar = value(&m, mr, x_param_of(&m));
+            double mubar = value(&m, mr, "mubar"); /* the collision process's rate */
             double sd = cost_kind == COST_POISSON   ? sqrt(mubar / n)
                         : cost_kind == COST_BOUNDED ? sqrt((mubar + mubar * mubar) / n)
                                                     : 0.0;
@@ -253,10 +257,10 @@ int main(int argc, char **argv)
           z2_mean, s.z2_count, z2_limit);
     printf("%s, %d configurations: %d normal means (largest |z| %.2f; mean z^2 %.3f over %d, "
            "1 +- %.3f; %d rounding-dominated); %d heavy-tailed (largest |z| %.3g, bound %.0f), "
-           "%d untested; %d variances (largest %.2f sd); %d costs (largest %.2f sd)\n",
+           "%d untested; %d variances (largest %.2f sd); %d costs (largest %.2f sd); %d exact\n",
            estimator, rows, s.normal_means, s.worst_z, z2_mean, s.z2_count, z2_limit,
            s.rounding_dominated, s.heavy, s.worst_heavy_z, heavy_limit, s.heavy_untested,
-           s.normal_variances, s.worst_variance, s.cost_checked, s.worst_cost);
+           s.normal_variances, s.worst_variance, s.cost_checked, s.worst_cost, s.exact);
     csv_table_free(&m);
     if (has_reference)
         csv_table_free(&r);

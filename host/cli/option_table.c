@@ -186,9 +186,10 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
     {OPT_HOST_THREADS, "--host-threads", 0, "N",
      "OpenMP threads for the C reference (default: all cores)", ON(CMD_BENCH), NULL},
     {OPT_VOLUME, "--volume", 0, "FILE[:GRID]|NAME",
-     "the medium: one ray of a volume (OpenVDB .vdb, NanoVDB .nvdb or a built-in\n"
-     "of 'tracklab volumes'; grid 'density' by default) in place of --profile; its\n"
-     "values are kept unless --transmittance is given",
+     "the medium: a volume (OpenVDB .vdb, NanoVDB .nvdb or a built-in of 'tracklab\n"
+     "volumes'; grid 'density' by default) in place of --profile: one ray of it with\n"
+     "--ray (its values kept unless --transmittance is given), or for render without\n"
+     "--ray an image, one ray per pixel of the view",
      ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE), NULL},
     {OPT_VIEW, "--view", 0, "+x|-x|+y|-y|+z|-z",
      "the ortho view along a world axis through the volume's trilinear support\n"
@@ -201,6 +202,18 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
     {OPT_DENSITY_SCALE, "--density-scale", 0, "S",
      "extinction is S times the grid's density (default 1)",
      ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE), NULL},
+    {OPT_MAJORANT_GRID, "--majorant-grid", 0, "N",
+     "an image run's majorant grid: N cells per axis over the volume, each bounding mu\n"
+     "in it (default and, so far, only 1: one global majorant)",
+     ON(CMD_RENDER), NULL},
+    {OPT_MAJORANT_SCALE, "--majorant-scale", 0, "S",
+     "an image run's mubar: S times the majorant grid's bound (default 1; below 1 it\n"
+     "bounds no longer, where the estimator allows that)",
+     ON(CMD_RENDER), NULL},
+    {OPT_CONTROL, "--control", 0, "none|mean|mid|min",
+     "an image run's mu_c from the majorant grid's cell: 0, the mean of mu, (min + max)\n"
+     "/ 2 or the minorant (default mean)",
+     ON(CMD_RENDER), NULL},
     {OPT_CEILING, "--ceiling", 0, NULL,
      "time only the ceiling kernel (a lookup's irreducible work, every lane busy) and\n"
      "print its lookups/s; every bench prints it beside the estimator's kernel",

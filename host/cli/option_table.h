@@ -75,6 +75,9 @@ enum option_id {
     OPT_VIEW,
     OPT_RAY,
     OPT_DENSITY_SCALE,
+    OPT_MAJORANT_GRID,
+    OPT_MAJORANT_SCALE,
+    OPT_CONTROL,
     OPT_FIXED_COUNT,
     /* then one per estimator parameter name, in registry order of first use */
 };

@@ -261,6 +261,76 @@ static void set_tile(struct run_definition *run, const struct parsed_args *args)
                        p->width, p->height);
 }
 
+/* An image run's parameters, the same on every pixel: mubar the majorant, mu_c the control,
+ * any other the middle of its default range (rounded for counts); an option's single value
+ * takes precedence over each. */
+static void set_image_params(struct run_definition *run, const struct parsed_args *args,
+                             const struct image_medium *m)
+{
+    const struct estimator *e = run->estimator;
+    for (int i = 0; i < e->param_count; i++) {
+        const struct estimator_param *p = &e->params[i];
+        double middle = 0.5 * (p->default_lo + p->default_hi) * (p->per_mu_max ? m->majorant : 1.0);
+        run->fixed[i] = strcmp(p->name, "mubar") == 0  ? m->majorant
+                        : strcmp(p->name, "mu_c") == 0 ? m->control
+                        : p->integer                   ? floor(middle)
+                                                       : middle;
+        const char *given = args->value[option_for_param(p->name)];
+        const char *option = option_name(option_for_param(p->name));
+        if (given && strchr(given, ':'))
+            tl_usage_error("%s %s: an image run fixes every parameter on every pixel; give one "
+                           "value (a plane of parameters is a --ray run)",
+                           option, text_quoted(given));
+        if (given)
+            run->fixed[i] = parse_real(option, given);
+        if (!in_param_range(p, run->fixed[i]) || (p->integer && run->fixed[i] != floor(run->fixed[i])))
+            tl_usage_error("%s's %s %s is out of its range %s%s: give %s", e->name, p->name,
+                           text_number(run->fixed[i]), range_text(p),
+                           p->integer ? " (whole numbers)" : "", option);
+    }
+}
+
+/* render --volume without --ray: one ray per pixel of the view (--size, default 64x64). */
+static void build_image_run(struct run_request *r, const struct parsed_args *args)
+{
+    static const int plane_only[] = {OPT_TRANSMITTANCE, OPT_PARTIAL, OPT_CHECKPOINT,
+                                     OPT_SNAPSHOTS};
+    for (size_t i = 0; i < sizeof plane_only / sizeof plane_only[0]; i++)
+        if (args->value[plane_only[i]])
+            tl_usage_error("%s is not available for an image run (render --volume without --ray) "
+                           "yet: drop it, or give --ray U,V for one ray's plane",
+                           option_name(plane_only[i]));
+    struct run_definition *run = &r->run;
+    int width = 64, height = 64;
+    if (args->value[OPT_SIZE])
+        parse_size("--size", args->value[OPT_SIZE], &width, &height);
+    volume_request_image_medium(args, width, height, &r->image);
+    const struct image_medium *m = &r->image;
+    if (m->densest < 0)
+        tl_usage_error("no ray of the %dx%d image of %s meets density: check --view and "
+                       "'tracklab volumes %s'",
+                       width, height, text_quoted(args->value[OPT_VOLUME]),
+                       text_quoted(args->value[OPT_VOLUME]));
+    run->rays = m->rays;
+    const struct profile *deepest = &m->rays[m->densest];
+    char name[512];
+    snprintf(name, sizeof name, "%s view %s, image %dx%d, densest ray %.17g,%.17g",
+             args->value[OPT_VOLUME], args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", width,
+             height, (m->densest % width + 0.5) / width, (m->densest / width + 0.5) / height);
+    /* The run's own profile, which the metadata describes, is the densest ray's. */
+    profile_from_knots(&run->profile, name, deepest->knot_z, deepest->knot_g,
+                       deepest->knot_count);
+    run->plane = (struct plane){.width = width, .height = height, .has_y = 1};
+    /* u left to right, v top to bottom: plane_y gives v with the y axis from 1 down to 0. */
+    run->plane.x = (struct axis_range){0.0, 1.0};
+    run->plane.y = (struct axis_range){1.0, 0.0};
+    set_image_params(run, args, m);
+    snprintf(run->image_choice, sizeof run->image_choice,
+             "majorant grid %d, majorant scale %.17g, control %s", m->majorant_cells,
+             m->majorant_scale, m->control_kind);
+    set_tile(run, args);
+}
+
 static void set_kernel_requests(struct run_request *r, const struct parsed_args *args)
 {
     static const char *const precisions[] = {"auto", "float", "double", NULL};
@@ -325,6 +395,10 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
     set_kernel_requests(r, args);
     r->quiet = args->value[OPT_QUIET] != NULL;
     r->verbose = args->value[OPT_VERBOSE] != NULL;
+    if (volume_requested(args) && args->command == CMD_RENDER && !args->value[OPT_RAY]) {
+        build_image_run(r, args);
+        return;
+    }
     if (volume_requested(args)) {
         /* A volume's values are the medium's own: kept unless a transmittance is asked for. */
         volume_request_profile(args, &run->profile);
@@ -406,4 +480,6 @@ void run_request_reprofile(struct run_request *r, const struct parsed_args *args
 void run_request_free(struct run_request *r)
 {
     profile_free(&r->run.profile);
+    image_medium_free(&r->image);
+    r->run.rays = NULL;
 }

@@ -6,10 +6,12 @@
 
 #include "cl/cl_device.h"
 #include "cli/arguments.h"
+#include "cli/volume_request.h"
 #include "core/run.h"
 
 struct run_request {
     struct run_definition run;
+    struct image_medium image; /* an image run's rays (run.rays) */
     const char *device_spec;
     struct variant_request variant;
     int fixed_chunks; /* --batch */

@@ -4,6 +4,7 @@
 #include "core/fail.h"
 #include "core/text.h"
 #include "io/output_files.h"
+#include "volume/majorant_grid.h"
 #include "volume/volume_source.h"
 #include "volume/volume_view.h"
 
@@ -13,7 +14,8 @@
 
 int volume_requested(const struct parsed_args *args)
 {
-    static const int needs_volume[] = {OPT_VIEW, OPT_RAY, OPT_DENSITY_SCALE};
+    static const int needs_volume[] = {OPT_VIEW,          OPT_RAY,            OPT_DENSITY_SCALE,
+                                       OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL};
     if (args->value[OPT_VOLUME]) {
         if (args->value[OPT_PROFILE])
             tl_usage_error("--volume and --profile both name the medium: give one of them");
@@ -96,6 +98,25 @@ void volume_request_profile(const struct parsed_args *args, struct profile *prof
     volume_free(&volume);
 }
 
+/* The view's rays through the pixel centres of a width x height image, row by row. */
+static void image_rays(const struct parsed_args *args, const struct volume *volume,
+                       const struct volume_view *view, int width, int height,
+                       struct profile *rays)
+{
+    for (int iy = 0; iy < height; iy++)
+        for (int ix = 0; ix < width; ix++)
+            ray_profile(args, volume, view, (ix + 0.5) / width, (iy + 0.5) / height,
+                        &rays[iy * width + ix]);
+}
+
+static struct profile *allocate_rays(int width, int height)
+{
+    struct profile *rays = calloc((size_t)width * (size_t)height, sizeof *rays);
+    if (!rays)
+        tl_runtime_error("out of memory for %dx%d rays", width, height);
+    return rays;
+}
+
 int volume_request_image(const struct parsed_args *args, int width, int height,
                          struct profile **profiles, int *empty, double densest[2])
 {
@@ -103,29 +124,100 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
     struct volume_view view;
     double u, w;
     open_view(args, &volume, &view, &u, &w);
-    *profiles = malloc((size_t)width * (size_t)height * sizeof **profiles);
-    if (!*profiles)
-        tl_runtime_error("out of memory for %dx%d rays", width, height);
+    *profiles = allocate_rays(width, height);
+    image_rays(args, &volume, &view, width, height, *profiles);
+    volume_free(&volume);
     int count = 0;
     double deepest = 0.0;
     *empty = 0;
-    for (int iy = 0; iy < height; iy++)
-        for (int ix = 0; ix < width; ix++) {
-            double pu = (ix + 0.5) / width, pw = (iy + 0.5) / height;
-            struct profile *p = &(*profiles)[count];
-            ray_profile(args, &volume, &view, pu, pw, p);
-            if (!(p->depth > 0.0)) {
-                profile_free(p);
-                ++*empty;
-                continue;
-            }
-            if (p->depth > deepest) {
-                deepest = p->depth;
-                densest[0] = pu;
-                densest[1] = pw;
-            }
-            count++;
+    for (int i = 0; i < width * height; i++) {
+        struct profile *p = &(*profiles)[i];
+        if (!(p->depth > 0.0)) {
+            profile_free(p);
+            ++*empty;
+            continue;
         }
-    volume_free(&volume);
+        if (p->depth > deepest) {
+            deepest = p->depth;
+            densest[0] = (i % width + 0.5) / width;
+            densest[1] = (i / width + 0.5) / height;
+        }
+        (*profiles)[count++] = *p;
+    }
     return count;
+}
+
+enum control_kind { CONTROL_NONE, CONTROL_MEAN, CONTROL_MID, CONTROL_MIN };
+static const char *const CONTROL_KINDS[] = {"none", "mean", "mid", "min", NULL};
+
+/* --majorant-grid N, --majorant-scale S and --control KIND (default mean: the seed's best
+ * constant control) of an image run; returns the control's kind. */
+static enum control_kind parse_majorant_options(const struct parsed_args *args,
+                                                struct image_medium *m)
+{
+    m->majorant_cells = args->value[OPT_MAJORANT_GRID]
+                            ? (int)parse_count("--majorant-grid", args->value[OPT_MAJORANT_GRID], 1,
+                                               1 << 16)
+                            : 1;
+    if (m->majorant_cells != 1)
+        tl_usage_error("--majorant-grid %d: image runs take one global majorant (1) so far; "
+                       "piecewise-constant majorants along a ray are not built yet",
+                       m->majorant_cells);
+    m->majorant_scale = 1.0;
+    if (args->value[OPT_MAJORANT_SCALE]) {
+        m->majorant_scale = parse_real("--majorant-scale", args->value[OPT_MAJORANT_SCALE]);
+        if (!(m->majorant_scale > 0.0 && m->majorant_scale <= 1e6))
+            tl_usage_error("--majorant-scale %s must lie in (0, 1e6]: the majorant is S times "
+                           "the grid's bound",
+                           text_quoted(args->value[OPT_MAJORANT_SCALE]));
+    }
+    enum control_kind kind =
+        args->value[OPT_CONTROL]
+            ? (enum control_kind)parse_choice("--control", args->value[OPT_CONTROL], CONTROL_KINDS)
+            : CONTROL_MEAN;
+    snprintf(m->control_kind, sizeof m->control_kind, "%s", CONTROL_KINDS[kind]);
+    return kind;
+}
+
+void volume_request_image_medium(const struct parsed_args *args, int width, int height,
+                                 struct image_medium *m)
+{
+    memset(m, 0, sizeof *m);
+    enum control_kind kind = parse_majorant_options(args, m);
+    struct volume volume;
+    struct volume_view view;
+    double u, w;
+    open_view(args, &volume, &view, &u, &w);
+    m->count = width * height;
+    m->rays = allocate_rays(width, height);
+    image_rays(args, &volume, &view, width, height, m->rays);
+    /* One cell over the whole support: its bound is the largest voxel, and its controls
+     * the volume's own (volume/majorant_grid.h); every ray crosses it whole, so in the
+     * rays' units each is the world value times the ray's length. */
+    struct majorant_grid grid;
+    majorant_grid_build(&grid, &volume, m->majorant_cells);
+    double length = view.hi[view.axis] - view.lo[view.axis];
+    m->majorant = m->majorant_scale * grid.max[0] * length;
+    const double controls[] = {[CONTROL_NONE] = 0.0,
+                               [CONTROL_MEAN] = grid.mean[0],
+                               [CONTROL_MID] = 0.5 * (grid.min[0] + grid.max[0]),
+                               [CONTROL_MIN] = grid.min[0]};
+    m->control = controls[kind] * length;
+    majorant_grid_free(&grid);
+    volume_free(&volume);
+    m->densest = -1;
+    for (int i = 0; i < m->count; i++) {
+        const struct profile *p = &m->rays[i];
+        m->empty += !(p->mu_max > 0.0);
+        if (p->depth > 0.0 && (m->densest < 0 || p->depth > m->rays[m->densest].depth))
+            m->densest = i;
+    }
+}
+
+void image_medium_free(struct image_medium *m)
+{
+    for (int i = 0; i < m->count; i++)
+        profile_free(&m->rays[i]);
+    free(m->rays);
+    memset(m, 0, sizeof *m);
 }

@@ -22,4 +22,23 @@ void volume_request_profile(const struct parsed_args *args, struct profile *prof
 int volume_request_image(const struct parsed_args *args, int width, int height,
                          struct profile **profiles, int *empty, double densest[2]);
 
+/* An image run's medium (render --volume without --ray): the rays through the centres of
+ * the view's width x height pixels, u = (ix + 0.5) / width, v = (iy + 0.5) / height, and
+ * the constant majorant and control that --majorant-grid, --majorant-scale and --control
+ * choose, all in the rays' profile units (world values times the ray's length). */
+struct image_medium {
+    struct profile *rays; /* width x height, row 0 at the top; free with image_medium_free */
+    int count, empty;     /* rays, and those of zero depth */
+    int densest;          /* the ray of largest optical depth (-1 where every one is empty) */
+    double majorant;      /* bounds mu on every ray times --majorant-scale */
+    double control;       /* --control's value (0 for none) */
+    char control_kind[8]; /* none, mean, mid or min */
+    int majorant_cells;   /* --majorant-grid */
+    double majorant_scale;
+};
+
+void volume_request_image_medium(const struct parsed_args *args, int width, int height,
+                                 struct image_medium *out);
+void image_medium_free(struct image_medium *m);
+
 #endif

@@ -161,6 +161,35 @@ static double truncated(const struct result *r, int i, const struct moments *m)
     return (double)m->truncated;
 }
 
+static double view_u(const struct result *r, int i, const struct moments *m)
+{
+    (void)m;
+    return plane_x(&r->run->plane, config(r, i)->index % r->run->plane.width);
+}
+
+static double view_v(const struct result *r, int i, const struct moments *m)
+{
+    (void)m;
+    return plane_y(&r->run->plane, config(r, i)->index / r->run->plane.width);
+}
+
+static double exact_transmittance(const struct result *r, int i, const struct moments *m)
+{
+    (void)m;
+    return config(r, i)->context.transmittance;
+}
+
+static double depth(const struct result *r, int i, const struct moments *m)
+{
+    (void)m;
+    return config(r, i)->context.profile->depth;
+}
+
+static int is_image(const struct result *r)
+{
+    return r->run->rays != NULL;
+}
+
 static int has_y(const struct result *r)
 {
     return r->run->estimator->y_param >= 0;
@@ -183,6 +212,14 @@ static const struct column table[] = {
      y_param, has_y},
     {"x_param", NULL, "the x axis parameter at the pixel centre (named after it)", COLUMN_REAL,
      x_param, NULL},
+    {"u", NULL, "image runs: the view's point left to right, 0 to 1", COLUMN_REAL, view_u,
+     is_image},
+    {"v", NULL, "image runs: the view's point top to bottom, 0 to 1", COLUMN_REAL, view_v,
+     is_image},
+    {"T", "ref.T", "image runs: the ray's exact transmittance exp(-int mu)", COLUMN_REAL,
+     exact_transmittance, is_image},
+    {"depth", "ref.depth", "image runs: the ray's optical depth int mu", COLUMN_REAL, depth,
+     is_image},
     {"samples", NULL, "samples in the statistics", COLUMN_INTEGER, samples, NULL},
     {"mean", "mc.mean", "measured mean", COLUMN_REAL, mean, NULL},
     {"variance", "mc.variance", "measured variance (unbiased sample variance)", COLUMN_REAL,

@@ -110,19 +110,43 @@ int result_unmeasured(const struct result *r)
     return count;
 }
 
+/* An image run's pixels are the view's points (u, v), every parameter fixed. */
+static void add_image(struct metadata *md, const struct run_definition *run)
+{
+    const struct plane *p = &run->plane;
+    int empty = 0;
+    for (int i = 0; i < plane_size(p); i++)
+        empty += !(run->rays[i].mu_max > 0.0);
+    metadata_text(md, "medium", "image");
+    metadata_text(md, "x_param", "u");
+    metadata_real(md, "x_lo", p->x.lo);
+    metadata_real(md, "x_hi", p->x.hi);
+    metadata_integer(md, "x_integer", 0);
+    metadata_text(md, "y_param", "v");
+    metadata_real(md, "y_lo", p->y.lo);
+    metadata_real(md, "y_hi", p->y.hi);
+    metadata_integer(md, "y_integer", 0);
+    metadata_integer(md, "empty_rays", empty);
+    metadata_text(md, "image_choice", "%s", run->image_choice);
+}
+
 static void add_axes(struct metadata *md, const struct run_definition *run)
 {
     const struct estimator *e = run->estimator;
     const struct plane *p = &run->plane;
-    metadata_text(md, "x_param", "%s", e->params[e->x_param].name);
-    metadata_real(md, "x_lo", p->x.lo);
-    metadata_real(md, "x_hi", p->x.hi);
-    metadata_integer(md, "x_integer", e->params[e->x_param].integer);
-    if (p->has_y) {
-        metadata_text(md, "y_param", "%s", e->params[e->y_param].name);
-        metadata_real(md, "y_lo", p->y.lo);
-        metadata_real(md, "y_hi", p->y.hi);
-        metadata_integer(md, "y_integer", e->params[e->y_param].integer);
+    if (run->rays) {
+        add_image(md, run);
+    } else {
+        metadata_text(md, "x_param", "%s", e->params[e->x_param].name);
+        metadata_real(md, "x_lo", p->x.lo);
+        metadata_real(md, "x_hi", p->x.hi);
+        metadata_integer(md, "x_integer", e->params[e->x_param].integer);
+        if (p->has_y) {
+            metadata_text(md, "y_param", "%s", e->params[e->y_param].name);
+            metadata_real(md, "y_lo", p->y.lo);
+            metadata_real(md, "y_hi", p->y.hi);
+            metadata_integer(md, "y_integer", e->params[e->y_param].integer);
+        }
     }
     metadata_integer(md, "width", p->width);
     metadata_integer(md, "height", p->height);
@@ -130,7 +154,7 @@ static void add_axes(struct metadata *md, const struct run_definition *run)
     if (t->x0 != 0 || t->y0 != 0 || t->x1 != p->width || t->y1 != p->height)
         metadata_text(md, "tile", "%d:%d,%d:%d", t->x0, t->x1, t->y0, t->y1);
     for (int i = 0; i < e->param_count; i++)
-        if (i != e->x_param && i != e->y_param) {
+        if (run->rays || (i != e->x_param && i != e->y_param)) {
             char key[METADATA_KEY_LENGTH + 1];
             snprintf(key, sizeof key, "%.16s", e->params[i].name);
             metadata_real(md, key, run->fixed[i]);

@@ -59,8 +59,9 @@ static void refuse(const struct run_definition *run, const struct config_setup *
 /* Everything but the Poisson tables, which are shared and so built in order afterwards. */
 /* An empty ray's configuration: its one value is 1, so T, its mean and every sample are
  * known exactly and nothing runs (run_loop.c fills its moments). */
-static void setup_empty(struct config_setup *c)
+static void setup_empty(const struct estimator *e, struct config_setup *c)
 {
+    c->flags = e->flags ? e->flags(&c->context, c->params) : 0u;
     struct estimator_reference *ref = &c->reference;
     ref->mean = 1.0;
     ref->variance = ref->cost = ref->relsd_variance = 0.0;
@@ -198,7 +199,7 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
     for (int i = 0; i < s->count; i++) {
         struct config_setup *c = &s->configs[i];
         if (c->empty) {
-            setup_empty(c);
+            setup_empty(run->estimator, c);
             continue;
         }
         const char *limit = setup_config(s, c, run_limit, device_has_fp64, closed_forms);

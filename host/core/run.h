@@ -22,6 +22,7 @@ struct run_definition {
      * ix], and every parameter is fixed; a ray of zero depth is empty (T = 1, nothing to
      * run). NULL for a plane run, where every configuration sees `profile`. */
     struct profile *rays;
+    char image_choice[96]; /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
     double target_transmittance; /* 0 where the profile's own values are kept */
     unsigned sampling;
     enum precision_policy precision;
