@@ -194,6 +194,14 @@ if(SYSTEM_PYTHON3)
            COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/volume_ray_reference.py
                    ${TRACKLAB} $<TARGET_FILE:check_plane> ${PROJECT_SOURCE_DIR}/scripts/reference.py)
   set_tests_properties(volume_ray_reference PROPERTIES SKIP_RETURN_CODE 77)
+  # An image run's rays, exact T and closed forms against the same, pixel by pixel.
+  add_test(NAME volume_image_reference
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/volume_image_reference.py
+                   ${TRACKLAB} $<TARGET_FILE:check_plane> $<TARGET_FILE:volume_fixtures>
+                   ${PROJECT_SOURCE_DIR}/scripts/reference.py)
+  set_tests_properties(volume_image_reference PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 # A volume ray as the medium of a render: the exported profile, every estimator, bad input.
 tracklab_script_test(volume_ray volume_ray.sh $<TARGET_FILE:check_plane>)
+# Image runs of every estimator on a built-in: the statistics, the EXR, bad input.
+tracklab_script_test(volume_image volume_image.sh $<TARGET_FILE:check_plane>)

@@ -19,6 +19,7 @@ check custom --profile hole --transmittance 0.05 --size 17x9 --samples 3000 --se
 check overflow --profile spike --transmittance 0.05 --size 20x16 --samples 2048
 check tile --profile bump --size 16x16 --samples 1024 --tile 3:11,2:7
 check one_row --estimator ray-marching --profile step --samples 1024 --steps 1:8
+check image --volume cloud --view -y --density-scale 2 --size 12x10 --samples 1024
 # The overflow plane does saturate something (ref_variance far left of the bounding line).
 if grep -v '^#' "$WORK/overflow.csv" | grep -q 'e+[4-9][0-9]\|e+[1-9][0-9][0-9]'; then
     pass

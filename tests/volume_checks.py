@@ -35,3 +35,52 @@ class Checks:
     def finish(self):
         print(f"{self.passed} passed, {len(self.failures)} failed")
         return 1 if self.failures else 0
+
+
+def ray_knots(grid, axis, sign, u, v, scale):
+    """z and mu of the ray: the view's image across the active box widened by one voxel
+    centre on each side (the trilinear support), 0,0 at the top left; the image's axes the
+    other two in cyclic order (for z: x, y; for x: y, z; for y: z, x)."""
+    import numpy as np
+
+    lo, hi = (np.array(b) for b in grid.evalActiveVoxelBoundingBox())
+    lo, hi = lo - 1, hi + 1
+    dense = np.zeros(hi - lo + 1, dtype=np.float32)
+    grid.copyToArray(dense, ijk=tuple(int(c) for c in lo))
+    dense = dense.astype(np.float64)
+    a = np.array(grid.transform.indexToWorld((1.0, 1.0, 1.0))) - np.array(
+        grid.transform.indexToWorld((0.0, 0.0, 0.0)))
+    b = np.array(grid.transform.indexToWorld((0.0, 0.0, 0.0)))
+    w_lo, w_hi = np.minimum(a * lo + b, a * hi + b), np.maximum(a * lo + b, a * hi + b)
+    first, second = (axis + 1) % 3, (axis + 2) % 3
+    point = np.zeros(3)
+    point[first] = (w_lo[first] + u * (w_hi[first] - w_lo[first]) - b[first]) / a[first]
+    point[second] = (w_hi[second] - v * (w_hi[second] - w_lo[second]) - b[second]) / a[second]
+    count = int(hi[axis] - lo[axis]) + 1
+    forward = (sign > 0) == (a[axis] > 0)
+    along = np.arange(count) if forward else np.arange(count)[::-1]
+    mu = np.zeros(count)
+    f = point - lo
+    base = np.floor(f).astype(int)
+    frac = f - base
+    for dj in (0, 1):
+        for dk in (0, 1):
+            idx = [None] * 3
+            idx[first], idx[second] = base[first] + dj, base[second] + dk
+            weight = (frac[first] if dj else 1 - frac[first]) * (
+                frac[second] if dk else 1 - frac[second])
+            if 0 <= idx[first] < dense.shape[first] and 0 <= idx[second] < dense.shape[second]:
+                line = dense[tuple(idx[k] if k != axis else slice(None) for k in range(3))]
+                mu += weight * line[along]
+    length = w_hi[axis] - w_lo[axis]
+    z = np.arange(count) / (count - 1)
+    return z, length * scale * mu
+
+
+def read_csv_knots(text):
+    """The knots of `tracklab profile`'s CSV (z,mu) as an array of shape (2, n)."""
+    import numpy as np
+
+    rows = [line.split(",") for line in text.splitlines() if line and line[0] != "#"]
+    assert rows[0] == ["z", "mu"], rows[0]
+    return np.array([[float(x) for x in r] for r in rows[1:]]).T

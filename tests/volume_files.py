@@ -352,7 +352,7 @@ def run_all(work):
              "U and V must lie in [0, 1]"),
             (["--volume", "slab", "--view", "z", "--ray", "0.5,0.5"],
              "give +x, -x, +y, -y, +z or -z"),
-            (["--view", "+z", "--ray", "0.5,0.5"], "--view chooses a ray of a volume: give --volume")):
+            (["--view", "+z", "--ray", "0.5,0.5"], "--view is an option of a volume's medium: give --volume")):
         expect_refusal([TRACKLAB, "profile", *args, "--out", ray_csv], wanted,
                        f"profile {' '.join(args)}")
         check(not os.path.exists(ray_csv), f"profile {' '.join(args)} left {ray_csv}")

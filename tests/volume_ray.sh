@@ -50,7 +50,7 @@ expect_status 2 "--density-scale 0: extinction is S times the density" -- \
     render --volume cloud --density-scale 0 --csv x.csv
 expect_status 2 "--volume and --profile both name the medium" -- \
     render --volume cloud --profile bump --csv x.csv
-expect_status 2 "--ray chooses a ray of a volume: give --volume" -- render --ray 0.5,0.5 --csv x.csv
+expect_status 2 "--ray is an option of a volume's medium: give --volume" -- render --ray 0.5,0.5 --csv x.csv
 expect_status 2 "meets no density: choose another --ray" -- \
     render --volume cloud --ray 0.01,0.01 --csv x.csv
 expect_status 2 "profile writes a ray of a volume: give --volume" -- profile --out x.csv

@@ -23,7 +23,7 @@ int volume_requested(const struct parsed_args *args)
     }
     for (size_t i = 0; i < sizeof needs_volume / sizeof needs_volume[0]; i++)
         if (args->value[needs_volume[i]])
-            tl_usage_error("%s chooses a ray of a volume: give --volume FILE[:GRID]|NAME too",
+            tl_usage_error("%s is an option of a volume's medium: give --volume FILE[:GRID]|NAME too",
                            option_name(needs_volume[i]));
     return 0;
 }

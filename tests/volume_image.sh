@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Image runs (render --volume without --ray: one ray per pixel of the view): every estimator
+# on a built-in cloud agrees, pixel by pixel, with its closed forms or, without them, with the
+# ray's exact transmittance (tests/check_plane.c; the reference columns themselves are
+# checked against an independent reference by volume_image_reference.py); the view part of
+# the EXR is the measured transmittance; and the options' bad input.
+#   volume_image.sh TRACKLAB CHECK_PLANE
+. "$(dirname "$0")/lib.sh"
+check_plane=$1
+cd "$WORK" || exit 1
+
+for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
+    if "$TRACKLAB" render -q --estimator "$estimator" --volume cloud --density-scale 3 \
+        --size 8x8 --samples 20000 --seed 9 --csv image.csv &&
+        [ "$(csv_meta image.csv medium)" = image ] && [ "$(csv_rows image.csv | wc -l)" -eq 65 ] &&
+        "$check_plane" image.csv >check.log 2>&1 && grep -q '; [1-9][0-9]* exact$' check.log; then
+        pass
+    else
+        fail "$estimator on the cloud's image: $(tail -n 3 check.log 2>/dev/null)"
+    fi
+done
+
+# The rays that meet no density run nothing: their cost is 0 and every value 1.
+"$TRACKLAB" render -q --volume sphere --size 10x10 --samples 1024 --csv sphere.csv
+python3 -c 'import csv, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if l[0] != "#"))
+empty = [r for r in rows if float(r["depth"]) == 0.0]
+assert empty and all(r["mean"] == "1" and r["cost"] == "0" and r["variance"] == "0"
+                     for r in empty), "an empty ray was run"
+assert len(empty) == int(sys.argv[2]), (len(empty), sys.argv[2])
+assert all(float(r["cost"]) > 0 for r in rows if float(r["depth"]) > 0.0)' \
+    sphere.csv "$(csv_meta sphere.csv empty_rays)" && pass || fail "the sphere's empty rays"
+
+# Without --control the control is the volume's mean; none gives ratio tracking.
+"$TRACKLAB" render -q --volume cloud --size 4x4 --samples 1024 --control none --csv none.csv
+[ "$(csv_meta none.csv mu_c)" = 0 ] && csv_meta none.csv image_choice | grep -q "control none" &&
+    pass || fail "--control none: mu_c $(csv_meta none.csv mu_c)"
+
+for bad in "--majorant-grid 2|image runs take one global majorant" \
+    "--majorant-grid 0|--majorant-grid" \
+    "--majorant-scale 0|--majorant-scale 0 must lie in (0, 1e6]" \
+    "--control max|--control" \
+    "--mubar 1:2|an image run fixes every parameter on every pixel" \
+    "--steps 0.5 --estimator ray-marching|ray-marching's steps 0.5 is out of its range" \
+    "--partial x.tlp|--partial is not available for an image run" \
+    "--transmittance 0.5|--transmittance is not available for an image run"; do
+    # shellcheck disable=SC2086 # the options' words
+    expect_status 2 "${bad#*|}" -- render --volume cloud --size 4x4 ${bad%%|*} --csv x.csv
+done
+expect_status 2 "--majorant-grid is an option of a volume's medium: give --volume" -- \
+    render --profile bump --majorant-grid 1 --csv x.csv
+finish

@@ -1,0 +1,146 @@
+"""An image run (render --volume without --ray: one ray per pixel) against an independent
+reference: the built-ins written as .vdb by `tracklab volumes make` and one converted to
+NanoVDB, read back with Debian's pyopenvdb; every pixel's ray computed here from the voxels,
+its exact transmittance against the T column, and the closed forms of scripts/reference.py
+(numpy, no code shared with the program) at the run's fixed parameters against the reference
+columns, to 1e-9; the measured means against them by tests/check_plane.c.
+
+    python3 volume_image_reference.py TRACKLAB CHECK_PLANE VOLUME_FIXTURES REFERENCE_PY
+"""
+import csv
+import importlib.util
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+from volume_checks import Checks, ray_knots, require_libraries
+
+np, vdb = require_libraries()
+TRACKLAB, CHECK_PLANE, FIXTURES, REFERENCE_PY = sys.argv[1:5]
+sys.path.insert(0, os.path.dirname(os.path.abspath(REFERENCE_PY)))  # its own modules
+spec = importlib.util.spec_from_file_location("reference", REFERENCE_PY)
+reference = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(reference)
+check = Checks()
+SIZE = 6
+SAMPLES = 20000
+TOLERANCE = 1e-9
+COMPARED = ("ref_mean", "ref_variance", "ref_cost")
+
+
+def run(*args):
+    return subprocess.run(args, capture_output=True, text=True, timeout=600)
+
+
+def read_run(path):
+    with open(path, encoding="utf-8") as f:
+        lines = f.read().splitlines()
+    meta = dict(line[2:].split(": ", 1) for line in lines if line.startswith("# "))
+    rows = list(csv.DictReader(line for line in lines if not line.startswith("#")))
+    return meta, rows
+
+
+def close(a, b):
+    if math.isnan(a) or math.isnan(b):
+        return math.isnan(a) and math.isnan(b)
+    return abs(a - b) <= TOLERANCE * max(abs(a), abs(b)) + 1e-300
+
+
+def reference_row(estimator, z, mu, params, work):
+    """scripts/reference.py's columns for one configuration on the ray's knots."""
+    knots = os.path.join(work, "ray.csv")
+    with open(knots, "w") as f:
+        f.write("z,mu\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(z, mu)))
+    profile = reference.file_profile(knots, None)
+    e = reference.ESTIMATORS[estimator]
+    x = np.array([[params[e.x.name]]])
+    y = np.array([[params[e.y.name]]]) if e.y else None
+    if e.moments is None:
+        table = reference.rrt_table(profile, x, y, SAMPLES, skewness=False)
+    else:
+        table = reference.moments_table(e, profile, x, y, SAMPLES, skewness=False)
+    return {k: float(np.ravel(table[k])[0]) for k in COMPARED}
+
+
+def check_image(path, label, grid, view, scale, estimator, work):
+    axis, sign = "xyz".index(view[1]), 1 if view[0] == "+" else -1
+    out = os.path.join(work, "image.csv")
+    got = run(TRACKLAB, "render", "-q", "--estimator", estimator, "--volume", path, "--view",
+              view, "--density-scale", repr(scale), "--size", f"{SIZE}x{SIZE}", "--samples",
+              str(SAMPLES), "--seed", "5", "--csv", out)
+    check(got.returncode == 0, f"{label} {estimator}: exit {got.returncode}, {got.stderr}")
+    if got.returncode != 0:
+        return
+    meta, rows = read_run(out)
+    check(len(rows) == SIZE * SIZE and meta.get("medium") == "image",
+          f"{label} {estimator}: {len(rows)} rows, medium {meta.get('medium')}")
+    e = reference.ESTIMATORS[estimator]
+    names = [e.x.name] + ([e.y.name] if e.y else [])
+    params = {n: float(meta[n]) for n in names}
+    if "mubar" in params:
+        # One global majorant: the largest voxel, in the rays' units (times the length of
+        # the support, the active box widened by one voxel each side, along the view).
+        lo, hi = grid.evalActiveVoxelBoundingBox()
+        step = abs(grid.transform.indexToWorld((1.0, 1.0, 1.0))[axis] -
+                   grid.transform.indexToWorld((0.0, 0.0, 0.0))[axis])
+        majorant = scale * grid.evalMinMax()[1] * step * (hi[axis] - lo[axis] + 2)
+        check(abs(params["mubar"] - majorant) <= 1e-12 * majorant,
+              f"{label} {estimator}: mubar {params['mubar']!r}, the largest voxel gives "
+              f"{majorant!r}")
+    worst, empty = 0.0, 0
+    for row in rows:
+        ix, iy = int(row["ix"]), int(row["iy"])
+        u, v = (ix + 0.5) / SIZE, (iy + 0.5) / SIZE
+        check(float(row["u"]) == u and float(row["v"]) == v,
+              f"{label} pixel ({ix}, {iy}): u, v {row['u']}, {row['v']}, expected {u}, {v}")
+        z, mu = ray_knots(grid, axis, sign, u, v, scale)
+        depth = float(np.sum(0.5 * (mu[1:] + mu[:-1]) * np.diff(z)))  # exact: mu is linear
+        empty += depth == 0.0
+        check(close(float(row["T"]), math.exp(-depth)),
+              f"{label} pixel ({ix}, {iy}): T {row['T']}, exact {math.exp(-depth)!r}")
+        for n in names:
+            check(float(row[n]) == params[n], f"{label} pixel ({ix}, {iy}): {n} {row[n]} "
+                  f"differs from the run's {params[n]!r}")
+        # A ray that meets no density is not tracked (the program's convention, as a
+        # renderer skips empty space): T = 1 exactly, at no cost.
+        ours = reference_row(estimator, z, mu, params, work) if depth > 0.0 else \
+            {"ref_mean": 1.0, "ref_variance": 0.0, "ref_cost": 0.0}
+        for k in COMPARED:
+            theirs = float(row[k])
+            ok = close(theirs, ours[k])
+            if not ok:
+                check(False, f"{label} {estimator} pixel ({ix}, {iy}): {k} {theirs!r}, "
+                      f"reference.py {ours[k]!r}")
+            elif not math.isnan(ours[k]) and ours[k] != 0.0:
+                worst = max(worst, abs(theirs - ours[k]) / abs(ours[k]))
+    check(int(meta["empty_rays"]) == empty,
+          f"{label}: {meta['empty_rays']} empty rays in the metadata, {empty} here")
+    statistics = run(CHECK_PLANE, out)
+    check(statistics.returncode == 0, f"{label} {estimator}: the means against the closed "
+          f"forms: {(statistics.stdout + statistics.stderr)[-600:]}")
+    print(f"{label} {estimator}: {len(rows)} rays ({empty} empty), reference columns within "
+          f"{worst:.2g}; {statistics.stdout.strip().splitlines()[-1] if statistics.stdout else ''}")
+
+
+with tempfile.TemporaryDirectory() as work:
+    volumes = []
+    for name in ("sphere", "cloud", "slab"):
+        path = os.path.join(work, name + ".vdb")
+        made = run(TRACKLAB, "volumes", "make", name, "--out", path)
+        check(made.returncode == 0, f"volumes make {name}: {made.stderr}")
+        volumes.append((name, path))
+    nano = os.path.join(work, "cloud.nvdb")
+    converted = run(FIXTURES, "nanovdb", volumes[1][1], "density", nano)
+    check(converted.returncode == 0, f"converting the cloud to NanoVDB: {converted.stderr}")
+    every = ("rrt", "weighted-delta", "next-flight", "delta", "ray-marching", "jackknife")
+    some = ("rrt", "delta", "jackknife")
+    cases = [(volumes[0], "+z", 3.0, some), (volumes[1], "-x", 2.0, every),
+             (volumes[2], "+y", 1.0, some), (("cloud.nvdb", nano), "+z", 4.0, every)]
+    for (name, path), view, scale, estimators in cases:
+        grid = vdb.read(volumes[1][1] if path == nano else path, "density")
+        for estimator in estimators:
+            check_image(path, f"{name} {view} x{scale}", grid, view, scale, estimator, work)
+
+sys.exit(check.finish())
