@@ -73,11 +73,18 @@ fi
 expect_status 2 "needs LO < HI" -- render --profile bump --mu-c 1:1 --csv x.csv --dry-run
 expect_status 2 "takes no arguments" -- version extra
 
-# 'tracklab columns' lists every column a render writes, in order.
+# 'tracklab columns' lists every column a render writes, in order (a plane run: not those
+# of image runs).
 "$TRACKLAB" render -q --estimator rrt --profile bump --size 4x4 --samples 1024 --csv all.csv
-listed=$("$TRACKLAB" columns | awk 'NR > 1 && /^[^ ]/ { print $1 }' | sed 's/^y_param$/mu_c/; s/^x_param$/mubar/')
+listed=$("$TRACKLAB" columns | awk 'NR > 1 && /^[^ ]/ && !/image runs:/ { print $1 }' |
+    sed 's/^y_param$/mu_c/; s/^x_param$/mubar/')
 written=$(csv_rows all.csv | head -n 1 | tr , '\n')
 [ "$listed" = "$written" ] && pass || fail "columns: listed $(echo $listed), written $(echo $written)"
+# An image run writes them all.
+"$TRACKLAB" render -q --volume cloud --size 2x2 --samples 1024 --csv image.csv
+listed=$("$TRACKLAB" columns | awk 'NR > 1 && /^[^ ]/ { print $1 }' | sed 's/^y_param$/mu_c/; s/^x_param$/mubar/')
+written=$(csv_rows image.csv | head -n 1 | tr , '\n')
+[ "$listed" = "$written" ] && pass || fail "image columns: listed $(echo $listed), written $(echo $written)"
 
 # The README's column table is the program's.
 readme_columns=$(awk '/^\| CSV column \|/ { on = 1; next } on && !/^\|/ { on = 0 }
