@@ -104,6 +104,7 @@ add_library(tracklab_core STATIC
   host/core/result.c
   host/core/run.c
   host/core/run_state.c
+  host/core/segments.c
   host/core/signals.c
   host/core/text.c
   host/cl/ceiling.c

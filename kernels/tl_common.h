@@ -83,7 +83,8 @@ typedef uint64_t tl_u64;
         tl_u32 max_points;     /* a sample that needs more points is stopped and counted */        \
         tl_u32 profile_first;  /* its profile's values in the profile buffer (tl_profile.h) */     \
         tl_u32 knot_count;     /* and that profile's knots */                                      \
-        tl_u32 reserved[2];    /* keeps param 16-byte aligned */                                   \
+        tl_u32 segment_count;  /* and its majorant segments (0: the constants in param) */         \
+        tl_u32 reserved;       /* keeps param 16-byte aligned */                                   \
         real param[TL_MAX_PARAMS];                                                                 \
         real shift; /* the expected weight: samples are summed as weight - shift */                \
         real padding[3];                                                                           \

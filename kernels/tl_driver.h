@@ -68,7 +68,7 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
 #if TL_E_HAS_PROCESS
     const int uses_process = !TL_E_HAS_OWN || sampling != TL_SAMPLING_OWN;
     tl_process process;
-    tl_process_init(&process, sampling, TL_E(step_scale)(&params));
+    tl_process_init(&process, sampling, TL_E(step_scale)(&params), profile);
     if (uses_process)
         tl_process_start(&process, active, config, thresholds, low + offset, high, seed, stream);
 #else
@@ -97,6 +97,10 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
             tl_vmask inside = going & TL_E(next)(&state, going, u[j], decision[j], &x, &params);
 #endif
             tl_vreal mu = tl_profile_eval(profile, x);
+#if TL_E_HAS_PROCESS
+            if (profile->segment_count) /* only for estimators that declare segments */
+                mu = tl_segment_residual(&process, mu);
+#endif
             going = inside & TL_E(collide)(&state, inside, x, mu, decision[j], &params);
             points += TL_ONES(TL_IMASK(inside));
         }

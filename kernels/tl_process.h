@@ -6,13 +6,20 @@
 #ifndef TL_PROCESS_H
 #define TL_PROCESS_H
 
-#include "tl_lanes.h"
+#include "tl_profile.h"
 
+/* With majorant segments (tl_profile.h) the rate is piecewise constant: a point is where
+ * the majorant's optical depth from 0 reaches that of a unit-rate process, found by walking
+ * the segments as pbrt-v4's SampleT_maj walks its DDA, one uniform per point, so that the
+ * draws of a sample do not depend on how many segments its flights cross. */
 typedef struct {
     tl_u32 sampling;    /* TL_SAMPLING_TRACKING or TL_SAMPLING_POISSON */
     tl_vuint remaining; /* Poisson: points still to come */
     tl_vreal x;         /* tracking: the last collision */
     tl_real step_scale; /* 1 / mubar */
+    const tl_profile *profile;
+    tl_vuint segment;    /* with segments: the last point's */
+    tl_real total_depth; /* with segments: the majorant's optical depth over [0, 1] */
 } tl_process;
 
 /* Poisson(mean / pieces) by inversion of one 32-bit word w: the least k with w <= t_k, where
@@ -63,12 +70,75 @@ TL_FUNC tl_vuint tl_poisson_count(const TL_GLOBAL tl_config *config,
 }
 
 /* The kernel passes its compile-time sampling, so the branches on it fold away there. */
-TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale)
+TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
+                             const tl_profile *profile)
 {
     p->sampling = sampling;
     p->step_scale = step_scale;
     p->remaining = 0u;
     p->x = (tl_real)0;
+    p->profile = profile;
+    p->segment = 0u;
+    p->total_depth = (tl_real)0;
+    for (tl_u32 i = 0; i < profile->segment_count; i++)
+        p->total_depth +=
+            profile->segment_rate[i] * (profile->segment_z[i + 1u] - profile->segment_z[i]);
+}
+
+/* From point x in segment s, the point a majorant optical depth of `depth` further, and its
+ * segment; past the last segment, 2 (outside) and segment_count. Segments of majorant 0
+ * are crossed at no depth. */
+TL_FUNC tl_real tl_segment_advance(const tl_profile *p, tl_real x, tl_u32 *s, tl_real depth)
+{
+    while (*s < p->segment_count) {
+        tl_real end = p->segment_z[*s + 1u], room = (end - x) * p->segment_rate[*s];
+        if (depth < room)
+            return TL_FMIN(x + depth / p->segment_rate[*s], end);
+        depth -= room;
+        x = end;
+        *s += 1u;
+    }
+    return (tl_real)2;
+}
+
+/* The next point of every lane, with segments: tracking steps on from the last point,
+ * Poisson points fall uniformly in the majorant's optical depth. */
+TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vreal u)
+{
+    tl_real at[TL_LANES], draw[TL_LANES];
+    tl_u32 segment[TL_LANES];
+    TL_VSTORE(p->x, at);
+    TL_VSTORE(u, draw);
+    TL_VSTORE(p->segment, segment);
+    for (int i = 0; i < TL_LANES; i++) {
+        if (p->sampling == TL_SAMPLING_POISSON) {
+            segment[i] = 0u;
+            at[i] =
+                tl_segment_advance(p->profile, (tl_real)0, &segment[i], draw[i] * p->total_depth);
+        } else {
+            at[i] = tl_segment_advance(p->profile, at[i], &segment[i], -TL_LOG(draw[i]));
+        }
+    }
+    p->segment = TL_VLOAD(segment);
+    return TL_VLOAD(at);
+}
+
+/* mu at the lanes' last points as the estimator sees it with segments: the residual
+ * (mu - mu_c,i) / mubar_i of the point's segment i, for an estimator run with mubar 1 and
+ * mu_c 0, whose update then is the segment's. Lanes past the last segment get 0. */
+TL_FUNC tl_vreal tl_segment_residual(const tl_process *p, tl_vreal mu)
+{
+    tl_real value[TL_LANES];
+    tl_u32 segment[TL_LANES];
+    TL_VSTORE(mu, value);
+    TL_VSTORE(p->segment, segment);
+    for (int i = 0; i < TL_LANES; i++) {
+        tl_u32 s = segment[i];
+        value[i] = s < p->profile->segment_count
+                       ? (value[i] - p->profile->segment_control[s]) / p->profile->segment_rate[s]
+                       : (tl_real)0;
+    }
+    return TL_VLOAD(value);
 }
 
 /* Starts a fresh sample on the lanes in `lanes`. */
@@ -82,6 +152,7 @@ TL_FUNC void tl_process_start(tl_process *p, tl_vmask lanes, const TL_GLOBAL tl_
         p->remaining = TL_IMASK(lanes) ? fresh : p->remaining;
     } else {
         p->x = lanes ? (tl_real)0 : p->x;
+        p->segment = TL_IMASK(lanes) ? 0u : p->segment;
     }
 }
 
@@ -90,6 +161,14 @@ TL_FUNC void tl_process_start(tl_process *p, tl_vmask lanes, const TL_GLOBAL tl_
  * counts as inside, so no loop can run on NaN. */
 TL_FUNC tl_vmask tl_process_next(tl_process *p, tl_vreal u, tl_vreal *x)
 {
+    if (p->profile->segment_count) {
+        tl_vimask more = TL_MASK(p->remaining > 0u);
+        p->remaining -= TL_ONES(more);
+        tl_vreal next = tl_segment_points(p, u);
+        p->x = p->sampling == TL_SAMPLING_POISSON ? p->x : next;
+        *x = next;
+        return p->sampling == TL_SAMPLING_POISSON ? TL_RMASK(more) : TL_MASK(next < (tl_real)1);
+    }
     if (p->sampling == TL_SAMPLING_POISSON) {
         tl_vimask inside = TL_MASK(p->remaining > 0u);
         p->remaining -= TL_ONES(inside);

@@ -26,12 +26,29 @@ typedef struct {
     tl_real scale;
     TL_GLOBAL const tl_real *knot_z; /* strictly increasing, from 0 to 1 */
     TL_GLOBAL const tl_real *knot_g;
+    /* Piecewise-constant majorant and control along the ray (a majorant grid's cells, as
+     * pbrt-v4's DDA walks them), or none (segment_count 0: the configuration's own
+     * constants): segment i is [segment_z[i], segment_z[i + 1]), with majorant
+     * segment_rate[i] and control segment_control[i], in mu's units. */
+    tl_u32 segment_count;
+    TL_GLOBAL const tl_real *segment_z, *segment_rate, *segment_control;
 } tl_profile;
 
-/* The profile whose values start at data: [scale, z_0 .. z_n-1, g_0 .. g_n-1]. */
-TL_FUNC tl_profile tl_profile_at(tl_u32 kind, tl_u32 knot_count, TL_GLOBAL const tl_real *data)
+/* The profile whose values start at data: [scale, z_0 .. z_n-1, g_0 .. g_n-1], then, with
+ * segments, their m + 1 boundaries, m majorants and m controls. */
+TL_FUNC tl_profile tl_profile_at(tl_u32 kind, tl_u32 knot_count, tl_u32 segment_count,
+                                 TL_GLOBAL const tl_real *data)
 {
-    tl_profile p = {kind, knot_count, data[0], data + 1, data + 1 + knot_count};
+    TL_GLOBAL const tl_real *segments = data + 1 + 2 * knot_count;
+    tl_profile p = {kind,
+                    knot_count,
+                    data[0],
+                    data + 1,
+                    data + 1 + knot_count,
+                    segment_count,
+                    segments,
+                    segments + segment_count + 1,
+                    segments + 2 * segment_count + 1};
     return p;
 }
 

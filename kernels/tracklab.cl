@@ -49,7 +49,7 @@ __kernel void tl_estimate(__global const tl_config *configs, __global const tl_r
         return;
     const __global tl_config *config = &configs[launch.config_first + c];
     tl_profile profile = tl_profile_at(launch.profile_kind, config->knot_count,
-                                       profile_data + config->profile_first);
+                                       config->segment_count, profile_data + config->profile_first);
     tl_u32 piece_samples = tl_piece_samples(config->max_points, launch.loop_budget);
     /* Pieces past this configuration's last run no samples: an empty record. */
     tl_u64 begin =

@@ -44,7 +44,11 @@ static void check_table(tl_u32 count, double jitter, const char *what)
         g[i] = (tl_real)uniform();
     }
     free(gap);
-    tl_profile p = {TL_PROFILE_TABLE, count, (tl_real)1, z, g};
+    tl_profile p = {.kind = TL_PROFILE_TABLE,
+                    .knot_count = count,
+                    .scale = (tl_real)1,
+                    .knot_z = z,
+                    .knot_g = g};
     int wrong = 0;
     for (int k = 0; k < 20000; k++) {
         tl_real at = (tl_real)uniform();

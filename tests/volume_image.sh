@@ -36,7 +36,33 @@ assert all(float(r["cost"]) > 0 for r in rows if float(r["depth"]) > 0.0)' \
 [ "$(csv_meta none.csv mu_c)" = 0 ] && csv_meta none.csv image_choice | grep -q "control none" &&
     pass || fail "--control none: mu_c $(csv_meta none.csv mu_c)"
 
-for bad in "--majorant-grid 2|image runs take one global majorant" \
+# Majorant grids: each ray tracked through its segments of the grid's cells (pbrt-v4's DDA),
+# every segment with its own majorant and control. The means against T and the closed
+# forms, the costs against sum_i mubar_i |segment i| (check_plane), and the sample variances
+# of many samples against the closed forms summed over the segments, within 5 predicted sd.
+for case in "rrt --majorant-grid 16 --control mean" "rrt --majorant-grid 8 --control none" \
+    "rrt --majorant-grid 32 --control min --sampling poisson" "delta --majorant-grid 16"; do
+    # shellcheck disable=SC2086 # the case's words
+    if "$TRACKLAB" render -q --estimator $case --volume cloud --density-scale 3 --size 4x4 \
+        --samples 200000 --seed 3 --csv grid.csv && "$check_plane" grid.csv >check.log 2>&1 &&
+        python3 -c 'import csv, sys
+rows = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if l[0] != "#")
+        if float(r["depth"]) > 0.0]
+assert rows, "no ray met density"
+if "rrt" in sys.argv[2]:
+    for r in rows:
+        var, ref, relsd = (float(r[k]) for k in ("variance", "ref_variance", "ref_relsd_variance"))
+        assert relsd < 0.1 and abs(var - ref) <= 5 * relsd * ref, (r["ix"], r["iy"], var, ref, relsd)
+' grid.csv "$case"; then
+        pass
+    else
+        fail "$case: $(tail -n 3 check.log)"
+    fi
+done
+
+for bad in "--majorant-grid 1000|give 1 to 65 cells per axis" \
+    "--majorant-grid 4 --estimator jackknife|jackknife does not run on majorant segments" \
+    "--majorant-grid 4 --estimator delta --majorant-scale 0.5|needs majorants that bound mu" \
     "--majorant-grid 0|--majorant-grid" \
     "--majorant-scale 0|--majorant-scale 0 must lie in (0, 1e6]" \
     "--control max|--control" \

@@ -39,6 +39,7 @@ void HOST_REFERENCE_RUN(const struct run_setup *setup, const struct config_class
         uint64_t rest = r->sample_end > begin ? r->sample_end - begin : 0;
         tl_u32 size = rest < TL_CHUNK_SAMPLES ? (tl_u32)rest : TL_CHUNK_SAMPLES;
         tl_profile profile = tl_profile_at(setup->run->profile.kind, records[m].knot_count,
+                                           records[m].segment_count,
                                            data + records[m].profile_first);
         run(&chunks[p], &records[m], &profile, setup->poisson.words, r->seed, r->stream,
             r->sampling, begin, size);

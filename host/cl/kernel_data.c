@@ -11,6 +11,7 @@
         (record)->index = (tl_u32)(c)->index;                                                      \
         (record)->profile_first = (first);                                                         \
         (record)->knot_count = (knots);                                                            \
+        (record)->segment_count = (tl_u32)(c)->context.profile->segment_count;                     \
         (record)->poisson_first = (c)->poisson_first;                                              \
         (record)->poisson_pieces = (c)->poisson_pieces;                                            \
         (record)->max_points = (tl_u32)(c)->points_quantile;                                       \

@@ -283,18 +283,30 @@ static void set_image_params(struct run_definition *run, const struct parsed_arg
                            option, text_quoted(given));
         if (given)
             run->fixed[i] = parse_real(option, given);
-        if (!in_param_range(p, run->fixed[i]) || (p->integer && run->fixed[i] != floor(run->fixed[i])))
+        if (!in_param_range(p, run->fixed[i]) ||
+            (p->integer && run->fixed[i] != floor(run->fixed[i])))
             tl_usage_error("%s's %s %s is out of its range %s%s: give %s", e->name, p->name,
                            text_number(run->fixed[i]), range_text(p),
                            p->integer ? " (whole numbers)" : "", option);
     }
 }
 
+/* "rrt, delta": the estimators that run on majorant segments. */
+static const char *segment_estimator_names(void)
+{
+    static char names[256];
+    names[0] = '\0';
+    for (int i = 0; i < estimator_count(); i++)
+        if (estimator_at(i)->segments)
+            snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+                     names[0] ? ", " : "", estimator_at(i)->name);
+    return names;
+}
+
 /* render --volume without --ray: one ray per pixel of the view (--size, default 64x64). */
 static void build_image_run(struct run_request *r, const struct parsed_args *args)
 {
-    static const int plane_only[] = {OPT_TRANSMITTANCE, OPT_PARTIAL, OPT_CHECKPOINT,
-                                     OPT_SNAPSHOTS};
+    static const int plane_only[] = {OPT_TRANSMITTANCE, OPT_PARTIAL, OPT_CHECKPOINT, OPT_SNAPSHOTS};
     for (size_t i = 0; i < sizeof plane_only / sizeof plane_only[0]; i++)
         if (args->value[plane_only[i]])
             tl_usage_error("%s is not available for an image run (render --volume without --ray) "
@@ -304,8 +316,20 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
     int width = 64, height = 64;
     if (args->value[OPT_SIZE])
         parse_size("--size", args->value[OPT_SIZE], &width, &height);
-    volume_request_image_medium(args, width, height, &r->image);
+    const struct estimator *e = run->estimator;
+    int controls = 0;
+    for (int i = 0; i < e->param_count; i++)
+        controls |= strcmp(e->params[i].name, "mu_c") == 0;
+    volume_request_image_medium(args, width, height, controls, &r->image);
     const struct image_medium *m = &r->image;
+    if (m->majorant_cells > 1 && !e->segments)
+        tl_usage_error("%s does not run on majorant segments (--majorant-grid %d): give "
+                       "--majorant-grid 1, or an estimator that does (%s)",
+                       e->name, m->majorant_cells, segment_estimator_names());
+    if (m->majorant_cells > 1 && !e->unbiased && m->majorant_scale < 1.0)
+        tl_usage_error("%s on majorant segments needs majorants that bound mu: give "
+                       "--majorant-scale 1 or more",
+                       e->name);
     if (m->densest < 0)
         tl_usage_error("no ray of the %dx%d image of %s meets density: check --view and "
                        "'tracklab volumes %s'",
@@ -318,8 +342,7 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
              args->value[OPT_VOLUME], args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", width,
              height, (m->densest % width + 0.5) / width, (m->densest / width + 0.5) / height);
     /* The run's own profile, which the metadata describes, is the densest ray's. */
-    profile_from_knots(&run->profile, name, deepest->knot_z, deepest->knot_g,
-                       deepest->knot_count);
+    profile_from_knots(&run->profile, name, deepest->knot_z, deepest->knot_g, deepest->knot_count);
     run->plane = (struct plane){.width = width, .height = height, .has_y = 1};
     /* u left to right, v top to bottom: plane_y gives v with the y axis from 1 down to 0. */
     run->plane.x = (struct axis_range){0.0, 1.0};

@@ -8,14 +8,15 @@
 #include "volume/volume_source.h"
 #include "volume/volume_view.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 int volume_requested(const struct parsed_args *args)
 {
-    static const int needs_volume[] = {OPT_VIEW,          OPT_RAY,            OPT_DENSITY_SCALE,
-                                       OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL};
+    static const int needs_volume[] = {
+        OPT_VIEW, OPT_RAY, OPT_DENSITY_SCALE, OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL};
     if (args->value[OPT_VOLUME]) {
         if (args->value[OPT_PROFILE])
             tl_usage_error("--volume and --profile both name the medium: give one of them");
@@ -23,8 +24,9 @@ int volume_requested(const struct parsed_args *args)
     }
     for (size_t i = 0; i < sizeof needs_volume / sizeof needs_volume[0]; i++)
         if (args->value[needs_volume[i]])
-            tl_usage_error("%s is an option of a volume's medium: give --volume FILE[:GRID]|NAME too",
-                           option_name(needs_volume[i]));
+            tl_usage_error(
+                "%s is an option of a volume's medium: give --volume FILE[:GRID]|NAME too",
+                option_name(needs_volume[i]));
     return 0;
 }
 
@@ -88,6 +90,85 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
     free(mu);
 }
 
+enum control_kind { CONTROL_NONE, CONTROL_MEAN, CONTROL_MID, CONTROL_MIN };
+static const char *const CONTROL_KINDS[] = {"none", "mean", "mid", "min", NULL};
+
+/* A majorant cell's control of that kind, from its bound, minorant and mean. */
+static double cell_control(enum control_kind kind, double max, double min, double mean)
+{
+    return kind == CONTROL_MEAN  ? mean
+           : kind == CONTROL_MID ? 0.5 * (min + max)
+           : kind == CONTROL_MIN ? min
+                                 : 0.0;
+}
+
+/* Knots (z, mu) with the boundaries b[0..m] added, mu interpolated there (it is linear
+ * between knots, so the profile is the same); a boundary within 1e-12 of a knot moves onto
+ * it. Returns the new count; *out_z, *out_mu malloc'd. */
+static int knots_with_boundaries(const double *z, const double *mu, int n, double *b, int m,
+                                 double **out_z, double **out_mu)
+{
+    *out_z = malloc((size_t)(n + m + 1) * 2 * sizeof **out_z);
+    if (!*out_z)
+        tl_runtime_error("out of memory for a ray's knots");
+    *out_mu = *out_z + n + m + 1;
+    int count = 0, k = 0;
+    for (int j = 0; j <= m; j++) {
+        while (k < n && z[k] < b[j] - 1e-12) {
+            (*out_z)[count] = z[k];
+            (*out_mu)[count++] = mu[k++];
+        }
+        if (k < n && fabs(z[k] - b[j]) <= 1e-12) {
+            b[j] = z[k];
+            continue; /* taken as the next knot */
+        }
+        double t = (b[j] - z[k - 1]) / (z[k] - z[k - 1]);
+        (*out_z)[count] = b[j];
+        (*out_mu)[count++] = mu[k - 1] + t * (mu[k] - mu[k - 1]);
+    }
+    while (k < n) {
+        (*out_z)[count] = z[k];
+        (*out_mu)[count++] = mu[k++];
+    }
+    return count;
+}
+
+/* An image ray through the cells of a majorant grid: its profile with the cells' segments,
+ * majorant `scale` times each cell's bound and the chosen control (0 without one), in the
+ * profile's units (world values times the ray's length). */
+static void segmented_ray_profile(const struct parsed_args *args, const struct volume *volume,
+                                  const struct volume_view *view, const struct majorant_grid *grid,
+                                  double u, double w, double scale, enum control_kind control_kind,
+                                  struct profile *profile)
+{
+    struct profile plain;
+    ray_profile(args, volume, view, u, w, &plain);
+    struct volume_ray ray = volume_view_ray(view, u, w);
+    struct majorant_segment *cells;
+    int m = majorant_grid_segments(grid, volume, &ray, &cells);
+    if (m <= 0)
+        tl_runtime_error("the ray through %g,%g crosses no majorant cell", u, w);
+    double length = view->hi[view->axis] - view->lo[view->axis];
+    double *b = malloc((size_t)(3 * m + 1) * sizeof *b);
+    if (!b)
+        tl_runtime_error("out of memory for a ray's segments");
+    double *rate = b + m + 1, *control = rate + m;
+    for (int i = 0; i < m; i++) {
+        b[i] = i == 0 ? 0.0 : cells[i].t0; /* the ray spans the support: t from 0 to 1 */
+        rate[i] = scale * cells[i].max * length;
+        control[i] = cell_control(control_kind, cells[i].max, cells[i].min, cells[i].mean) * length;
+    }
+    b[m] = 1.0;
+    free(cells);
+    double *z, *mu;
+    int knots = knots_with_boundaries(plain.knot_z, plain.knot_g, plain.knot_count, b, m, &z, &mu);
+    profile_from_knots(profile, plain.name, z, mu, knots);
+    profile_set_segments(profile, m, b, rate, control);
+    free(z);
+    free(b);
+    profile_free(&plain);
+}
+
 void volume_request_profile(const struct parsed_args *args, struct profile *profile)
 {
     struct volume volume;
@@ -100,8 +181,7 @@ void volume_request_profile(const struct parsed_args *args, struct profile *prof
 
 /* The view's rays through the pixel centres of a width x height image, row by row. */
 static void image_rays(const struct parsed_args *args, const struct volume *volume,
-                       const struct volume_view *view, int width, int height,
-                       struct profile *rays)
+                       const struct volume_view *view, int width, int height, struct profile *rays)
 {
     for (int iy = 0; iy < height; iy++)
         for (int ix = 0; ix < width; ix++)
@@ -147,22 +227,15 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
     return count;
 }
 
-enum control_kind { CONTROL_NONE, CONTROL_MEAN, CONTROL_MID, CONTROL_MIN };
-static const char *const CONTROL_KINDS[] = {"none", "mean", "mid", "min", NULL};
-
 /* --majorant-grid N, --majorant-scale S and --control KIND (default mean: the seed's best
  * constant control) of an image run; returns the control's kind. */
 static enum control_kind parse_majorant_options(const struct parsed_args *args,
                                                 struct image_medium *m)
 {
-    m->majorant_cells = args->value[OPT_MAJORANT_GRID]
-                            ? (int)parse_count("--majorant-grid", args->value[OPT_MAJORANT_GRID], 1,
-                                               1 << 16)
-                            : 1;
-    if (m->majorant_cells != 1)
-        tl_usage_error("--majorant-grid %d: image runs take one global majorant (1) so far; "
-                       "piecewise-constant majorants along a ray are not built yet",
-                       m->majorant_cells);
+    m->majorant_cells =
+        args->value[OPT_MAJORANT_GRID]
+            ? (int)parse_count("--majorant-grid", args->value[OPT_MAJORANT_GRID], 1, 1 << 16)
+            : 1;
     m->majorant_scale = 1.0;
     if (args->value[OPT_MAJORANT_SCALE]) {
         m->majorant_scale = parse_real("--majorant-scale", args->value[OPT_MAJORANT_SCALE]);
@@ -180,29 +253,38 @@ static enum control_kind parse_majorant_options(const struct parsed_args *args,
 }
 
 void volume_request_image_medium(const struct parsed_args *args, int width, int height,
-                                 struct image_medium *m)
+                                 int takes_control, struct image_medium *m)
 {
     memset(m, 0, sizeof *m);
     enum control_kind kind = parse_majorant_options(args, m);
+    if (!takes_control)
+        kind = CONTROL_NONE;
     struct volume volume;
     struct volume_view view;
     double u, w;
     open_view(args, &volume, &view, &u, &w);
     m->count = width * height;
     m->rays = allocate_rays(width, height);
-    image_rays(args, &volume, &view, width, height, m->rays);
-    /* One cell over the whole support: its bound is the largest voxel, and its controls
-     * the volume's own (volume/majorant_grid.h); every ray crosses it whole, so in the
-     * rays' units each is the world value times the ray's length. */
     struct majorant_grid grid;
     majorant_grid_build(&grid, &volume, m->majorant_cells);
+    if (m->majorant_cells == 1) {
+        image_rays(args, &volume, &view, width, height, m->rays);
+    } else {
+        for (int i = 0; i < m->count; i++)
+            segmented_ray_profile(args, &volume, &view, &grid, (i % width + 0.5) / width,
+                                  (i / width + 0.5) / height, m->majorant_scale, kind,
+                                  &m->rays[i]);
+        majorant_grid_free(&grid);
+        majorant_grid_build(&grid, &volume, 1);
+    }
+    /* The run's constants are those of one cell over the whole support: its bound is the
+     * largest voxel, and its controls the volume's own (volume/majorant_grid.h); every ray
+     * crosses it whole, so in the rays' units each is the world value times the ray's
+     * length. With finer grids each ray has its segments, and these give its mubar and mu_c
+     * (their optical depths, core/run.c); the constants then only describe the volume. */
     double length = view.hi[view.axis] - view.lo[view.axis];
     m->majorant = m->majorant_scale * grid.max[0] * length;
-    const double controls[] = {[CONTROL_NONE] = 0.0,
-                               [CONTROL_MEAN] = grid.mean[0],
-                               [CONTROL_MID] = 0.5 * (grid.min[0] + grid.max[0]),
-                               [CONTROL_MIN] = grid.min[0]};
-    m->control = controls[kind] * length;
+    m->control = cell_control(kind, grid.max[0], grid.min[0], grid.mean[0]) * length;
     majorant_grid_free(&grid);
     volume_free(&volume);
     m->densest = -1;

@@ -24,8 +24,9 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
 
 /* An image run's medium (render --volume without --ray): the rays through the centres of
  * the view's width x height pixels, u = (ix + 0.5) / width, v = (iy + 0.5) / height, and
- * the constant majorant and control that --majorant-grid, --majorant-scale and --control
- * choose, all in the rays' profile units (world values times the ray's length). */
+ * the majorant and control that --majorant-grid, --majorant-scale and --control choose:
+ * with one cell, constants; with more, each ray's segments through the cells (its profile's
+ * segments). All in the rays' profile units (world values times the ray's length). */
 struct image_medium {
     struct profile *rays; /* width x height, row 0 at the top; free with image_medium_free */
     int count, empty;     /* rays, and those of zero depth */
@@ -37,8 +38,9 @@ struct image_medium {
     double majorant_scale;
 };
 
+/* controls 0: the estimator takes no control (mu_c), so segments get none. */
 void volume_request_image_medium(const struct parsed_args *args, int width, int height,
-                                 struct image_medium *out);
+                                 int controls, struct image_medium *out);
 void image_medium_free(struct image_medium *m);
 
 #endif

@@ -72,6 +72,9 @@ struct estimator {
     const char *citation;     /* the paper */
     const char *closed_forms; /* what the reference gives: "mean, moments 2-4, cost" */
     int unbiased;             /* E[Y] = T for every configuration */
+    /* Runs on majorant segments (core/profile.h): its collision update depends on mu
+     * through (mu - mu_c) / mubar alone, which the driver gives segment by segment. */
+    int segments;
     int param_count;
     struct estimator_param params[ESTIMATOR_MAX_PARAMS];
     int x_param, y_param; /* indices of the axes; y_param -1: a one-row plane */

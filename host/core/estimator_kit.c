@@ -46,7 +46,12 @@ double fixed_cost_variance(const struct estimator_context *ctx, const double *pa
 
 double residual_rounding_gain(const struct estimator_context *ctx, const double *params)
 {
-    return 1.0 + (ctx->profile->mu_max + fabs(params[1])) / params[0];
+    const struct profile *p = ctx->profile;
+    double gain = 0.0;
+    for (int i = 0; i < p->segment_count; i++)
+        if (p->segment_rate[i] > 0.0) /* no collisions where the majorant is 0 */
+            gain = fmax(gain, (p->mu_max + fabs(p->segment_control[i])) / p->segment_rate[i]);
+    return 1.0 + (p->segment_count ? gain : (p->mu_max + fabs(params[1])) / params[0]);
 }
 
 double comb_rounding_gain(const struct estimator_context *ctx, const double *params)
@@ -92,6 +97,18 @@ static double bounding_mubar(const struct profile *p, double mu_c)
 unsigned residual_flags(const struct estimator_context *ctx, const double *params)
 {
     const struct profile *p = ctx->profile;
+    if (p->segment_count) { /* every segment's own */
+        unsigned flags = FLAG_BOUNDING | FLAG_NONNEGATIVE;
+        for (int i = 0; i < p->segment_count; i++) {
+            double lo, hi, rate = p->segment_rate[i], c = p->segment_control[i];
+            segment_mu_range(p, i, &lo, &hi);
+            if (!(rate >= fmax(hi - c, c - lo)))
+                flags &= ~FLAG_BOUNDING;
+            if (!(rate >= hi - c))
+                flags &= ~FLAG_NONNEGATIVE;
+        }
+        return flags;
+    }
     double mubar = params[0], mu_c = params[1];
     return (mubar >= bounding_mubar(p, mu_c) ? FLAG_BOUNDING : 0u) |
            (mubar >= p->mu_max - mu_c ? FLAG_NONNEGATIVE : 0u);

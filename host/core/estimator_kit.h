@@ -8,6 +8,7 @@
 #include "core/fail.h"
 #include "core/profile_grid.h"
 #include "core/reference_math.h"
+#include "core/segments.h"
 
 #include <complex.h>
 #include <math.h>

@@ -398,28 +398,54 @@ void *profile_kernel_data(const struct profile *p, int double_precision, int *va
 {
     static const double dummy_z[2] = {0.0, 1.0}, dummy_g[2] = {1.0, 1.0};
     int table = p->kind == TL_PROFILE_TABLE;
-    int count = table ? p->knot_count : 2;
+    int count = table ? p->knot_count : 2, m = p->segment_count;
     const double *z = table ? p->knot_z : dummy_z, *g = table ? p->knot_g : dummy_g;
     size_t element = double_precision ? sizeof(double) : sizeof(float);
-    unsigned char *buffer = malloc((size_t)(1 + 2 * count) * element);
+    int total = 1 + 2 * count + (m ? 3 * m + 1 : 0);
+    unsigned char *buffer = malloc((size_t)total * element);
     if (!buffer)
         tl_runtime_error("out of memory for the profile's %d knots", count);
-    for (int i = 0; i < 1 + 2 * count; i++) {
-        double v = i == 0 ? p->scale : i <= count ? z[i - 1] : g[i - 1 - count];
-        if (double_precision)
-            ((double *)buffer)[i] = v;
-        else
-            ((float *)buffer)[i] = (float)v;
-    }
-    *values = 1 + 2 * count;
+    /* tl_profile.h's layout: scale, knots' z, knots' g, then the segments' boundaries,
+     * majorants and controls. */
+    const struct {
+        const double *values;
+        int count;
+    } runs[] = {{&p->scale, 1},       {z, count},
+                {g, count},           {p->segment_z, m ? m + 1 : 0},
+                {p->segment_rate, m}, {p->segment_control, m}};
+    int at = 0;
+    for (size_t r = 0; r < sizeof runs / sizeof runs[0]; r++)
+        for (int i = 0; i < runs[r].count; i++, at++) {
+            if (double_precision)
+                ((double *)buffer)[at] = runs[r].values[i];
+            else
+                ((float *)buffer)[at] = (float)runs[r].values[i];
+        }
+    *values = total;
     *knots = count;
     return buffer;
+}
+
+void profile_set_segments(struct profile *p, int count, const double *z, const double *rate,
+                          const double *control)
+{
+    p->segment_z = malloc((size_t)(3 * count + 1) * sizeof *p->segment_z);
+    if (!p->segment_z)
+        tl_runtime_error("out of memory for %d majorant segments", count);
+    p->segment_rate = p->segment_z + count + 1;
+    p->segment_control = p->segment_rate + count;
+    memcpy(p->segment_z, z, (size_t)(count + 1) * sizeof *z);
+    memcpy(p->segment_rate, rate, (size_t)count * sizeof *rate);
+    memcpy(p->segment_control, control, (size_t)count * sizeof *control);
+    p->segment_count = count;
 }
 
 void profile_free(struct profile *p)
 {
     free(p->knot_z);
     free(p->knot_g);
-    p->knot_z = p->knot_g = NULL;
+    free(p->segment_z);
+    p->knot_z = p->knot_g = p->segment_z = p->segment_rate = p->segment_control = NULL;
+    p->segment_count = 0;
     profile_grid_free(&p->grid);
 }

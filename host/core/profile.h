@@ -31,6 +31,13 @@ struct profile {
      * (knots of 1e200 have a fourth moment of 1e800); unit_scale = scale * shape_unit. */
     double shape_depth, shape_central[5], shape_min, shape_max, shape_unit, unit_scale;
     struct profile_grid grid;
+
+    /* Majorant segments (a majorant grid's cells along a volume ray; core/segments.h), or
+     * none (segment_count 0): segment i is [segment_z[i], segment_z[i + 1]) with majorant
+     * segment_rate[i] and control segment_control[i], in units of mu. Their boundaries are
+     * knots, so that no quadrature panel straddles one. */
+    int segment_count;
+    double *segment_z, *segment_rate, *segment_control;
 };
 
 int profile_builtin_count(void);
@@ -64,6 +71,10 @@ void *profile_kernel_data(const struct profile *profile, int double_precision, i
 
 /* A built-in's shape g(z) as a formula ("z", "exp(-5 z)"), NULL for a table. */
 const char *profile_shape_formula(const struct profile *profile);
+
+/* Attaches segments (copied; boundaries from 0 to 1, each one a knot of the table). */
+void profile_set_segments(struct profile *profile, int count, const double *z, const double *rate,
+                          const double *control);
 
 void profile_free(struct profile *profile);
 

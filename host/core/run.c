@@ -2,6 +2,7 @@
 
 #include "core/fail.h"
 #include "core/reference_math.h"
+#include "core/segments.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -23,8 +24,14 @@ void run_config_params(const struct run_definition *run, int ix, int iy,
 {
     const struct estimator *e = run->estimator;
     memcpy(params, run->fixed, sizeof run->fixed);
-    if (run->rays)
-        return; /* an image: the pixels are rays, not parameters */
+    if (run->rays) { /* an image: the pixels are rays, not parameters */
+        const struct profile *ray = &run->rays[iy * run->plane.width + ix];
+        if (ray->segment_count) /* each ray's own majorant and control depths */
+            for (int i = 0; i < e->param_count; i++)
+                if (i == 0 || strcmp(e->params[i].name, "mu_c") == 0)
+                    params[i] = i == 0 ? segment_rate_depth(ray) : segment_control_depth(ray);
+        return;
+    }
     params[e->x_param] = plane_x(&run->plane, ix);
     if (e->y_param >= 0)
         params[e->y_param] = plane_y(&run->plane, iy);

@@ -60,12 +60,15 @@ static double delta_clamped_mu(double mu, const void *data)
     return fmin(mu, *(const double *)data);
 }
 
+/* With majorant segments the driver hands the estimator each point's mu / mubar_i, so the
+ * kernel runs with mubar 1. */
 static void delta_kernel_params(const struct estimator_context *ctx, const double *params,
                                 unsigned sampling, double out[ESTIMATOR_MAX_PARAMS])
 {
-    (void)ctx, (void)sampling;
-    out[0] = params[0];
-    out[1] = 1.0 / params[0];
+    (void)sampling;
+    int segmented = ctx->profile->segment_count > 0;
+    out[0] = segmented ? 1.0 : params[0];
+    out[1] = segmented ? 1.0 : 1.0 / params[0];
 }
 
 /* The walk looks up mu at every tentative collision until it is absorbed, at the rate
@@ -79,7 +82,8 @@ static double delta_expected_points(const struct estimator_context *ctx, const d
                                     unsigned sampling)
 {
     (void)sampling;
-    return delta_cost(ctx->profile, params[0]);
+    return ctx->profile->segment_count ? segment_walk_cost(ctx->profile)
+                                       : delta_cost(ctx->profile, params[0]);
 }
 
 static double delta_log_weight_bound(const struct estimator_context *ctx, const double *params,
@@ -89,13 +93,16 @@ static double delta_log_weight_bound(const struct estimator_context *ctx, const 
     return 0.0; /* the weight is 0 or 1 */
 }
 
-/* Y is Bernoulli(m), m = exp(-int min(mu, mubar)). */
+/* Y is Bernoulli(m), m = exp(-int min(mu, mubar)); with segments, which must bound mu
+ * (the run refuses others), m = T. */
 static void delta_reference(const struct estimator_context *ctx, const double *params,
                             unsigned sampling, struct estimator_reference *out)
 {
     (void)sampling;
     double mubar = params[0];
-    double depth = profile_integrate(ctx->profile, delta_clamped_mu, &mubar, &mubar, 1);
+    double depth = ctx->profile->segment_count
+                       ? ctx->profile->depth
+                       : profile_integrate(ctx->profile, delta_clamped_mu, &mubar, &mubar, 1);
     double m = exp(-depth), q = -expm1(-depth); /* 1 - m without cancellation */
     out->mean = m;
     out->variance = m * q;
@@ -112,6 +119,8 @@ static int delta_overlays(const struct estimator_context *ctx, const double axes
 
 static unsigned delta_flags(const struct estimator_context *ctx, const double *params)
 {
+    if (ctx->profile->segment_count)
+        return segments_bound(ctx->profile) ? FLAG_BOUNDING : 0u;
     return params[0] >= ctx->profile->mu_max ? FLAG_BOUNDING : 0u;
 }
 
@@ -126,6 +135,7 @@ static const struct estimator tl_delta_estimator = {
     .marker = "P",
     .closed_forms = "mean (biased below mu_max), moments, cost",
     .unbiased = 0,
+    .segments = 1,
     .param_count = 1,
     .params = {{"mubar", "free-path-sampling coefficient (majorant where >= mu_max)", "mubar", 0,
                 0.0, 1e15, 1, 0.0, 2.0, 1}},

@@ -67,13 +67,16 @@ static double rrt_residual_moment(const struct profile *p, double mu_c, int j)
     return sum;
 }
 
+/* With majorant segments the driver hands the estimator each point's residual
+ * (mu - mu_c,i) / mubar_i, so the kernel runs with mubar 1 and mu_c 0. */
 static void rrt_kernel_params(const struct estimator_context *ctx, const double *params,
                               unsigned sampling, double out[ESTIMATOR_MAX_PARAMS])
 {
-    (void)ctx, (void)sampling;
-    out[0] = params[0];
-    out[1] = params[1];
-    out[2] = 1.0 / params[0];
+    (void)sampling;
+    int segmented = ctx->profile->segment_count > 0;
+    out[0] = segmented ? 1.0 : params[0];
+    out[1] = segmented ? 0.0 : params[1];
+    out[2] = segmented ? 1.0 : 1.0 / params[0];
 }
 
 static double rrt_expected_points(const struct estimator_context *ctx, const double *params,
@@ -83,32 +86,56 @@ static double rrt_expected_points(const struct estimator_context *ctx, const dou
     return params[0];
 }
 
-/* |weight| <= F^K with F the largest |1 - (mu - mu_c) / mubar| (at mu_min or mu_max). */
+/* The largest |1 - (mu - mu_c) / mubar| (at mu_min or mu_max). */
+static double rrt_largest_factor(const struct profile *p, double mubar, double mu_c)
+{
+    return fmax(fabs(1.0 - (p->mu_min - mu_c) / mubar), fabs(1.0 - (p->mu_max - mu_c) / mubar));
+}
+
+/* |weight| <= F^K with F the largest factor (of any segment's constants). */
 static double rrt_log_weight_bound(const struct estimator_context *ctx, const double *params,
                                    double points)
 {
     const struct profile *p = ctx->profile;
-    double mubar = params[0], mu_c = params[1];
-    double f = fmax(fabs(1.0 - (p->mu_min - mu_c) / mubar), fabs(1.0 - (p->mu_max - mu_c) / mubar));
+    double f = p->segment_count ? 0.0 : rrt_largest_factor(p, params[0], params[1]);
+    for (int i = 0; i < p->segment_count; i++)
+        if (p->segment_rate[i] > 0.0) /* no collisions where the majorant is 0 */
+            f = fmax(f, rrt_largest_factor(p, p->segment_rate[i], p->segment_control[i]));
     return f > 1.0 ? points * log(f) : 0.0;
 }
 
-/* E[(Y/T)^k] = exp( int sum_{j=2..k} C(k,j) (-r)^j / mubar^(j-1) ), r = mu - mu_c. */
+/* Adds one stretch's terms of the log moments, given its R_j = int (mu - mu_c)^j. */
+static void rrt_add_log_moments(double r2, double r3, double r4, double mubar, double a[4])
+{
+    a[0] += r2 / mubar;
+    a[1] += 3.0 * r2 / mubar - r3 / (mubar * mubar);
+    a[2] += 6.0 * r2 / mubar - 4.0 * r3 / (mubar * mubar) + r4 / (mubar * mubar * mubar);
+    a[3] += r4 / (mubar * mubar * mubar);
+}
+
+/* E[(Y/T)^k] = exp( int sum_{j=2..k} C(k,j) (-r)^j / mubar^(j-1) ), r = mu - mu_c: with
+ * segments, the sum of each segment's integral at its own mubar_i and mu_c,i (none from a
+ * segment of majorant 0, where a bounding majorant leaves mu = mu_c = 0). */
 static void rrt_reference(const struct estimator_context *ctx, const double *params,
                           unsigned sampling, struct estimator_reference *out)
 {
     (void)sampling;
     const struct profile *p = ctx->profile;
-    double mubar = params[0], mu_c = params[1];
-    double r2 = rrt_residual_moment(p, mu_c, 2);
-    double r3 = rrt_residual_moment(p, mu_c, 3);
-    double r4 = rrt_residual_moment(p, mu_c, 4);
-    double a2 = r2 / mubar;
-    double a3 = 3.0 * r2 / mubar - r3 / (mubar * mubar);
-    double a4 = 6.0 * r2 / mubar - 4.0 * r3 / (mubar * mubar) + r4 / (mubar * mubar * mubar);
+    double a[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < p->segment_count; i++) {
+        double c = p->segment_control[i];
+        if (!(p->segment_rate[i] > 0.0))
+            continue;
+        rrt_add_log_moments(segment_moment(p, i, c, 2), segment_moment(p, i, c, 3),
+                            segment_moment(p, i, c, 4), p->segment_rate[i], a);
+    }
+    if (!p->segment_count)
+        rrt_add_log_moments(rrt_residual_moment(p, params[1], 2),
+                            rrt_residual_moment(p, params[1], 3),
+                            rrt_residual_moment(p, params[1], 4), params[0], a);
     out->mean = ctx->transmittance;
-    variance_from_log_moment(-p->depth, a2, &out->variance, &out->log10_variance);
-    out->log_kurtosis = log_kurtosis_from_log_moments(a2, a3, a4, r4 / (mubar * mubar * mubar));
+    variance_from_log_moment(-p->depth, a[0], &out->variance, &out->log10_variance);
+    out->log_kurtosis = log_kurtosis_from_log_moments(a[0], a[1], a[2], a[3]);
 }
 
 static const struct estimator tl_rrt_estimator = {
@@ -122,6 +149,7 @@ static const struct estimator tl_rrt_estimator = {
     .marker = "o",
     .closed_forms = "mean, moments 2-4, cost",
     .unbiased = 1,
+    .segments = 1,
     .param_count = 2,
     .params = {MUBAR_PARAM, MU_C_PARAM},
     .x_param = 0,
