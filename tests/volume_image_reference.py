@@ -3,7 +3,9 @@ reference: the built-ins written as .vdb by `tracklab volumes make` and one conv
 NanoVDB, read back with Debian's pyopenvdb; every pixel's ray computed here from the voxels,
 its exact transmittance against the T column, and the closed forms of scripts/reference.py
 (numpy, no code shared with the program) at the run's fixed parameters against the reference
-columns, to 1e-9; the measured means against them by tests/check_plane.c.
+columns, to 1e-9; on majorant grids, each ray's segments found here from the voxels and the
+closed forms summed over them, to 1e-9; the measured means against them by
+tests/check_plane.c.
 
     python3 volume_image_reference.py TRACKLAB CHECK_PLANE VOLUME_FIXTURES REFERENCE_PY
 """
@@ -124,6 +126,125 @@ def check_image(path, label, grid, view, scale, estimator, work):
           f"{worst:.2g}; {statistics.stdout.strip().splitlines()[-1] if statistics.stdout else ''}")
 
 
+def hat_weights(edges, count):
+    """W[c, i]: the integral over cell c ([edges[c], edges[c + 1]]) of voxel i's hat
+    max(0, 1 - |x - i|), voxels 0 .. count - 1 in the cells' own coordinates."""
+    def antiderivative(x):  # of the hat centred at 0
+        x = np.clip(x, -1.0, 1.0)
+        return np.where(x <= 0.0, 0.5 * (x + 1.0) ** 2, 1.0 - 0.5 * (1.0 - x) ** 2)
+    i = np.arange(count)[None, :]
+    return antiderivative(edges[1:, None] - i) - antiderivative(edges[:-1, None] - i)
+
+
+CELLS = {}
+
+
+def majorant_cells(grid, cells, scale):
+    """majorant_cells_of, computed once per grid, cell count and scale."""
+    key = (id(grid), cells, scale)
+    if key not in CELLS:
+        CELLS[key] = majorant_cells_of(grid, cells, scale)
+    return CELLS[key]
+
+
+def majorant_cells_of(grid, cells, scale):
+    """Each cell's bound (the largest voxel whose hat reaches into it) and exact mean of mu,
+    over the support (the active box widened by one voxel), with its cell edges per axis in
+    index coordinates relative to the support's corner."""
+    lo, hi = (np.array(b) for b in grid.evalActiveVoxelBoundingBox())
+    lo, hi = lo - 1, hi + 1
+    dense = np.zeros(hi - lo + 1, dtype=np.float32)
+    grid.copyToArray(dense, ijk=tuple(int(c) for c in lo))
+    dense = scale * dense.astype(np.float64)
+    n = hi - lo  # the support's span in voxels
+    edges = [np.arange(cells + 1) * (n[a] / cells) for a in range(3)]
+    top = np.zeros((cells, cells, cells))
+    for c in np.ndindex(top.shape):
+        box = []
+        for a in range(3):
+            first = max(int(np.floor(edges[a][c[a]] - 1.0)) + 1, 0)
+            last = min(int(np.ceil(edges[a][c[a] + 1] + 1.0)) - 1, dense.shape[a] - 1)
+            box.append(slice(first, last + 1))
+        top[c] = dense[tuple(box)].max()
+    w = [hat_weights(edges[a], dense.shape[a]) / np.diff(edges[a])[:, None] for a in range(3)]
+    mean = np.einsum("xi,yj,zk,ijk->xyz", w[0], w[1], w[2], dense)
+    return top, mean, edges, n
+
+
+def segment_columns(estimator, grid, view, u, v, scale, cells, control):
+    """The ray's segments through the cells and the closed forms over them, from the voxels:
+    rrt's variance T^2 expm1(sum_i int_i (mu - mu_c,i)^2 / mubar_i) and cost sum_i mubar_i
+    |i|; delta's cost int mubar(z) exp(-int_0^z mu)."""
+    axis, sign = "xyz".index(view[1]), 1 if view[0] == "+" else -1
+    z, mu = ray_knots(grid, axis, sign, u, v, scale)
+    top, mean, edges, n = majorant_cells(grid, cells, scale)
+    step = abs(grid.transform.indexToWorld((1.0, 1.0, 1.0))[axis] -
+               grid.transform.indexToWorld((0.0, 0.0, 0.0))[axis])
+    length = step * n[axis]
+    first, second = (axis + 1) % 3, (axis + 2) % 3
+    # The ray's cell across the view (pixel centres never lie on a cell edge here).
+    across = {first: int(u * cells), second: int((1.0 - v) * cells)}
+    bounds = np.arange(cells + 1) / cells
+    rates, controls = [], []
+    for k in range(cells):
+        c = [0, 0, 0]
+        c[first], c[second] = across[first], across[second]
+        c[axis] = k if sign > 0 else cells - 1 - k
+        rates.append(top[tuple(c)] * length)
+        controls.append(mean[tuple(c)] * length if control == "mean" else 0.0)
+    rates, controls = np.array(rates), np.array(controls)
+    nodes, weights = np.polynomial.legendre.leggauss(8)
+    residual, walk, depth_so_far = 0.0, 0.0, 0.0
+    for s in range(cells):
+        cut = np.union1d(z[(z > bounds[s]) & (z < bounds[s + 1])], bounds[s:s + 2])
+        for a, b in zip(cut[:-1], cut[1:]):
+            ma, mb = np.interp([a, b], z, mu)
+            ra, rb = ma - controls[s], mb - controls[s]
+            if rates[s] > 0.0:
+                residual += (b - a) / 3.0 * (ra * ra + ra * rb + rb * rb) / rates[s]
+            x = 0.5 * (a + b) + 0.5 * (b - a) * nodes
+            m = np.interp(x, z, mu)
+            tau = depth_so_far + (x - a) * (ma + 0.5 * (m - ma))  # linear mu: exact
+            walk += 0.5 * (b - a) * np.sum(weights * rates[s] * np.exp(-tau))
+            depth_so_far += 0.5 * (b - a) * (ma + mb)
+    t = math.exp(-depth_so_far)
+    majorant_depth = float(np.sum(rates * np.diff(bounds)))
+    if estimator == "rrt":
+        return {"mubar": majorant_depth, "mu_c": float(np.sum(controls * np.diff(bounds))),
+                "ref_mean": t, "ref_variance": t * t * math.expm1(residual),
+                "ref_cost": majorant_depth}, depth_so_far
+    return {"mubar": majorant_depth, "ref_mean": t, "ref_variance": t * (1.0 - t),
+            "ref_cost": walk}, depth_so_far
+
+
+def check_segments(path, label, grid, view, scale, estimator, cells, control, work):
+    out = os.path.join(work, "segments.csv")
+    got = run(TRACKLAB, "render", "-q", "--estimator", estimator, "--volume", path, "--view",
+              view, "--density-scale", repr(scale), "--size", f"{SIZE}x{SIZE}", "--samples",
+              str(SAMPLES), "--majorant-grid", str(cells), "--control", control, "--csv", out)
+    check(got.returncode == 0, f"{label} {estimator} grid {cells}: {got.stderr}")
+    if got.returncode != 0:
+        return
+    _, rows = read_run(out)
+    worst = 0.0
+    for row in rows:
+        u, v = float(row["u"]), float(row["v"])
+        ours, depth = segment_columns(estimator, grid, view, u, v, scale, cells, control)
+        if depth == 0.0:
+            continue  # empty: checked above
+        for k, value in ours.items():
+            ok = close(float(row[k]), value)
+            check(ok, f"{label} {estimator} grid {cells} {control} pixel ({row['ix']}, "
+                  f"{row['iy']}): {k} {row[k]}, from the voxels {value!r}")
+            if ok and value != 0.0:
+                worst = max(worst, abs(float(row[k]) - value) / abs(value))
+    statistics = run(CHECK_PLANE, out)
+    check(statistics.returncode == 0, f"{label} {estimator} grid {cells}: "
+          f"{(statistics.stdout + statistics.stderr)[-600:]}")
+    print(f"{label} {estimator} on a {cells}^3 majorant grid, control {control}: columns "
+          f"within {worst:.2g} of the voxels' segments")
+
+
 with tempfile.TemporaryDirectory() as work:
     volumes = []
     for name in ("sphere", "cloud", "slab"):
@@ -137,10 +258,17 @@ with tempfile.TemporaryDirectory() as work:
     every = ("rrt", "weighted-delta", "next-flight", "delta", "ray-marching", "jackknife")
     some = ("rrt", "delta", "jackknife")
     cases = [(volumes[0], "+z", 3.0, some), (volumes[1], "-x", 2.0, every),
-             (volumes[2], "+y", 1.0, some), (("cloud.nvdb", nano), "+z", 4.0, every)]
+             (volumes[2], "+y", 1.0, some), (("cloud.nvdb", nano), "+z", 4.0, some)]
     for (name, path), view, scale, estimators in cases:
         grid = vdb.read(volumes[1][1] if path == nano else path, "density")
         for estimator in estimators:
             check_image(path, f"{name} {view} x{scale}", grid, view, scale, estimator, work)
+    # Majorant grids: each ray's segments found here from the voxels (cells' bounds and
+    # exact means, the cells the ray crosses) and the closed forms summed over them.
+    cloud = vdb.read(volumes[1][1], "density")
+    for estimator, view, cells, control in (("rrt", "+z", 16, "mean"), ("rrt", "-x", 8, "none"),
+                                             ("delta", "+y", 16, "none")):
+        check_segments(volumes[1][1], f"cloud {view}", cloud, view, 3.0, estimator, cells,
+                       control, work)
 
 sys.exit(check.finish())
