@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.19)
 project(tracklab VERSION 0.2.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
@@ -65,6 +65,12 @@ endforeach()
 file(CONFIGURE OUTPUT ${GENERATED_DIR}/tl_estimator_files.h CONTENT "${estimator_files}")
 file(CONFIGURE OUTPUT ${GENERATED_DIR}/tl_driver_instances.h CONTENT "${driver_instances}")
 
+# The colour convention of the maps, one JSON file that matplotlib reads too: a table for
+# the C bare maps (host/io/map_style.h).
+include(tools/map_style.cmake)
+tracklab_map_style(${CMAKE_SOURCE_DIR}/python/tracklab/map_style.json
+                   ${GENERATED_DIR}/map_style_table.c)
+
 # The kernels travel inside the binary: their include tree, Random123 headers included, is
 # inlined into one source at build time, so tracklab runs from any directory.
 add_executable(embed_source tools/embed_source.c)
@@ -116,7 +122,6 @@ add_library(tracklab_core STATIC
   host/cl/kernel_data.c
   host/cl/progress.c
   host/cl/run_loop.c
-  host/io/bitmap_font.c
   host/io/colormap.c
   host/io/csv_writer.c
   host/io/exr_output.c
@@ -125,11 +130,12 @@ add_library(tracklab_core STATIC
   host/io/output_files.c
   host/io/partial.c
   host/io/partial_run.c
+  host/io/map_style.c
   host/io/png_file.c
-  host/io/png_preview.c
-  host/io/preview_layout.c
+  host/io/png_map.c
   host/io/previews.c
   ${KERNEL_SOURCE_C}
+  ${GENERATED_DIR}/map_style_table.c
   ${GIT_REVISION_C})
 add_dependencies(tracklab_core git_revision)
 target_include_directories(tracklab_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${GENERATED_DIR}

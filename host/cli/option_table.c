@@ -162,8 +162,8 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "CSV, one row per configuration (advise: per estimator; '-': stdout)",
      ON(CMD_RENDER) | ON(CMD_MERGE) | ON(CMD_ADVISE), NULL},
     {OPT_PNG, "--png", 0, "BASE",
-     "previews BASE.mean.png and BASE.log10_variance.png with axes, colour bar and the\n"
-     "estimator's lines",
+     "bare maps BASE.mean.png and BASE.log10_variance.png, one pixel per configuration,\n"
+     "with the estimator's lines (axes and colour bar: tracklab plot)",
      ON(CMD_RENDER) | ON(CMD_MERGE), NULL},
     {OPT_PARTIAL, "--partial", 0, "FILE.tlp",
      "the exact partial result (every accumulator in double), for merge and resume",

@@ -130,3 +130,9 @@ const char *estimator_marker(const struct estimator *e)
 {
     return e->marker ? e->marker : markers[registry_index(e) % (sizeof markers / sizeof *markers)];
 }
+
+const char *overlay_style_name(enum overlay_style style)
+{
+    static const char *const names[OVERLAY_STYLE_COUNT] = {"bounding", "nonnegative", "optimum"};
+    return names[style];
+}

@@ -27,11 +27,16 @@ struct estimator_param {
     int per_mu_max;
 };
 
+/* Colours and dashes: io/map_style.h (README.md, "Colour convention"). */
 enum overlay_style {
-    OVERLAY_BOUNDING,    /* yellow: the smallest bounding majorant */
-    OVERLAY_NONNEGATIVE, /* white: the edge of non-negative weights */
-    OVERLAY_OPTIMUM,     /* red, dashed: a closed-form optimum (the best constant control) */
+    OVERLAY_BOUNDING,    /* the smallest bounding majorant */
+    OVERLAY_NONNEGATIVE, /* the edge of non-negative weights */
+    OVERLAY_OPTIMUM,     /* a closed-form optimum (the best constant control) */
+    OVERLAY_STYLE_COUNT
 };
+
+/* The style's name in the metadata (line.NAME: STYLE x:y ...): "bounding". */
+const char *overlay_style_name(enum overlay_style style);
 
 /* A polyline in the plane's coordinates (x = the x parameter, y = the y parameter). */
 struct overlay {

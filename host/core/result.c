@@ -178,11 +178,7 @@ static void add_overlays(struct metadata *md, const struct result *r)
             snprintf(points + strlen(points), sizeof points - strlen(points), "%s%s:%s",
                      k ? " " : "", x, y);
         }
-        metadata_text(md, key, "%s %s",
-                      o->style == OVERLAY_BOUNDING      ? "bounding"
-                      : o->style == OVERLAY_NONNEGATIVE ? "nonnegative"
-                                                        : "optimum",
-                      points);
+        metadata_text(md, key, "%s %s", overlay_style_name(o->style), points);
     }
 }
 

@@ -101,12 +101,11 @@ int png_file_write_rgb(const char *path, const struct png_rgb_image *image,
     struct png_write_state state = {0};
     state.texts = make_png_texts(chunks);
     if (state.texts == NULL)
-        return png_file_fail(error, error_size, "png_preview: out of memory");
+        return png_file_fail(error, error_size, "png: out of memory");
     if (open_for_writing(&state, path) != 0) {
         int saved = errno;
         free(state.texts);
-        return png_file_fail(error, error_size, "png_preview: cannot create %s: %s", path,
-                             strerror(saved));
+        return png_file_fail(error, error_size, "png: cannot create %s: %s", path, strerror(saved));
     }
     int status = -1;
     snprintf(state.message, sizeof state.message, "cannot set up libpng");
@@ -125,8 +124,7 @@ int png_file_write_rgb(const char *path, const struct png_rgb_image *image,
     if (status != 0) {
         if (state.regular_file)
             remove(path);
-        return png_file_fail(error, error_size, "png_preview: writing %s failed: %s", path,
-                             state.message);
+        return png_file_fail(error, error_size, "png: writing %s failed: %s", path, state.message);
     }
     return 0;
 }

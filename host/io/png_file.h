@@ -3,8 +3,8 @@
 
 #include <stddef.h>
 
-/* 8-bit RGB PNG files through libpng: writing the previews, and reading them
-   back for tests and tools. */
+/* Writing 8-bit RGB PNG files through libpng (the bare maps, io/png_map.h); the tests read
+   them back with tests/png_reader.c. */
 
 struct png_rgb_image {
     const unsigned char *pixels; /* 8-bit RGB, row 0 first */

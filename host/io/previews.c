@@ -3,15 +3,13 @@
 #include "core/fail.h"
 #include "core/text.h"
 #include "io/output_files.h"
-#include "io/png_preview.h"
+#include "io/png_map.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-
-enum { PREVIEW_MIN_SIDE = 256 };
 
 void preview_paths(const char *option, const char *base, char *mean_path, char *variance_path,
                    size_t size)
@@ -33,13 +31,6 @@ void preview_paths(const char *option, const char *base, char *mean_path, char *
     snprintf(variance_path, size, "%.*s.log10_variance.png", stem, base);
 }
 
-static struct rgb8 line_colour(enum overlay_style style)
-{
-    return style == OVERLAY_BOUNDING      ? png_preview_bounding_colour
-           : style == OVERLAY_NONNEGATIVE ? png_preview_nonnegative_colour
-                                          : png_preview_optimum_colour;
-}
-
 /* An integer axis covers lo - 1/2 .. hi + 1/2, so that whole numbers sit on pixel centres. */
 static void plotted_range(struct axis_range a, int integer, double *lo, double *hi)
 {
@@ -47,13 +38,34 @@ static void plotted_range(struct axis_range a, int integer, double *lo, double *
     *hi = integer ? a.hi + 0.5 : a.hi;
 }
 
-static void write_map(const char *path, const struct result *r, const float *values,
+/* The result's overlays in the convention's drawing order (later ones on top); the
+ * optimum only where with_optimum. Returns the count. */
+static int map_lines(const struct result *r, int with_optimum,
+                     struct map_line lines[ESTIMATOR_MAX_OVERLAYS])
+{
+    int count = 0;
+    for (int s = 0; s < map_line_style_count; s++) {
+        for (int k = 0; k < r->overlay_count; k++) {
+            const struct overlay *o = &r->overlays[k];
+            if (strcmp(overlay_style_name(o->style), map_line_styles[s].style) != 0 ||
+                (o->style == OVERLAY_OPTIMUM && !with_optimum))
+                continue;
+            struct map_line *l = &lines[count++];
+            memset(l, 0, sizeof *l);
+            l->style = &map_line_styles[s];
+            l->point_count = o->point_count;
+            memcpy(l->x, o->x, sizeof l->x);
+            memcpy(l->y, o->y, sizeof l->y);
+        }
+    }
+    return count;
+}
+
+static void write_map(const char *path, const struct result *r, const double *values,
                       const char *quantity, double lo, double hi, int with_optimum)
 {
     const struct run_definition *run = r->run;
-    const struct estimator *e = run->estimator;
     const struct tile *t = &run->tile;
-    int width = t->x1 - t->x0, height = t->y1 - t->y0;
     /* The tile's own range: pixel x0 starts at x0 / W of the plane's axis. */
     double x_lo, x_hi, y_lo = 0.0, y_hi = 1.0;
     plotted_range(run->plane.x, run->plane.x_integer, &x_lo, &x_hi);
@@ -67,82 +79,49 @@ static void write_map(const char *path, const struct result *r, const float *val
         y_lo = y_hi - y_span * t->y1 / run->plane.height;
         y_hi = top;
     }
-    /* Optimum lowest, the bounding line on top: below its vertex the V coincides with the
-     * non-negative line and shows yellow. */
-    struct preview_line lines[ESTIMATOR_MAX_OVERLAYS];
-    int line_count = 0;
-    static const enum overlay_style order[] = {OVERLAY_OPTIMUM, OVERLAY_NONNEGATIVE,
-                                               OVERLAY_BOUNDING};
-    for (int k = 0; k < 3 * r->overlay_count; k++) {
-        const struct overlay *o = &r->overlays[k % r->overlay_count];
-        if (o->style != order[k / r->overlay_count] ||
-            (o->style == OVERLAY_OPTIMUM && !with_optimum))
-            continue;
-        struct preview_line *l = &lines[line_count++];
-        memset(l, 0, sizeof *l);
-        l->colour = line_colour(o->style);
-        l->dashed = o->style == OVERLAY_OPTIMUM;
-        l->point_count = o->point_count;
-        memcpy(l->x, o->x, sizeof l->x);
-        memcpy(l->y, o->y, sizeof l->y);
-    }
-    char range[64], transmittance[32], samples[32], title[320];
+    struct map_line lines[ESTIMATOR_MAX_OVERLAYS];
+    char range[64], transmittance[32], samples[32];
     snprintf(range, sizeof range, "%.6g:%.6g", lo, hi);
     snprintf(transmittance, sizeof transmittance, "%.6g", r->setup->context.transmittance);
     snprintf(samples, sizeof samples, "%llu", (unsigned long long)run->samples);
-    snprintf(title, sizeof title, "%s, %s, T=%.3g: %s", e->name, run->profile.name,
-             r->setup->context.transmittance, quantity);
     const char *keys[] = {"quantity",      "range",   "estimator", "profile",
                           "transmittance", "samples", "Software"};
-    const char *texts[] = {quantity,
-                           range,
-                           e->name,
-                           run->profile.name,
-                           transmittance,
-                           samples,
-                           "tracklab " TRACKLAB_VERSION};
-    int side = width > height ? width : height;
-    struct preview_request request = {
+    const char *texts[] = {quantity,      range,   run->estimator->name,        run->profile.name,
+                           transmittance, samples, "tracklab " TRACKLAB_VERSION};
+    struct map_request request = {
         .values = values,
-        .width = width,
-        .height = height,
+        .width = t->x1 - t->x0,
+        .height = t->y1 - t->y0,
         .x_lo = x_lo,
         .x_hi = x_hi,
         .y_lo = y_lo,
         .y_hi = y_hi,
-        .has_y = run->plane.has_y,
-        .x_label = e->params[e->x_param].symbol,
-        .y_label = e->y_param >= 0 ? e->params[e->y_param].symbol : NULL,
-        .title = title,
-        .value_label = quantity,
         .value_lo = lo,
         .value_hi = hi,
         .lines = lines,
-        .line_count = line_count,
-        .scale = side < PREVIEW_MIN_SIDE ? (PREVIEW_MIN_SIDE + side - 1) / side : 1,
-        .decorate = 1,
+        .line_count = map_lines(r, with_optimum, lines),
         .text_keys = keys,
         .text_values = texts,
         .text_count = (int)(sizeof keys / sizeof keys[0]),
     };
     char error[512];
-    if (png_preview_write(path, &request, error, sizeof error) != 0)
+    if (png_map_write(path, &request, error, sizeof error) != 0)
         tl_runtime_error("%s", output_named(error));
 }
 
 void previews_write(const char *mean_path, const char *variance_path, const struct result *r)
 {
     int count = r->setup->count;
-    float *values = calloc((size_t)count, sizeof *values);
+    double *values = calloc((size_t)count, sizeof *values);
     if (!values)
-        tl_runtime_error("out of memory for a preview");
+        tl_runtime_error("out of memory for a PNG map");
     for (int i = 0; i < count; i++)
-        values[i] = (float)result_mean(&r->stats[i]);
+        values[i] = result_mean(&r->stats[i]);
     write_map(mean_path, r, values, "mean", 0.0, 2.0 * r->setup->context.transmittance, 0);
     for (int i = 0; i < count; i++) {
         double variance = result_variance(&r->stats[i]);
-        values[i] = variance > 0.0    ? (float)log10(variance)
-                    : variance == 0.0 ? (float)PREVIEW_LOG10_VARIANCE_LO
+        values[i] = variance > 0.0    ? log10(variance)
+                    : variance == 0.0 ? PREVIEW_LOG10_VARIANCE_LO
                                       : NAN;
     }
     write_map(variance_path, r, values, "log10 variance", PREVIEW_LOG10_VARIANCE_LO,

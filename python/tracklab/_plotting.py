@@ -53,7 +53,12 @@ RC = {
     "savefig.pad_inches": 0.0,
 }
 
-MISSING_COLOUR = "0.6"  # NaN: grey
+# The colour convention of the maps (README.md, "Colour convention"), which the C bare maps
+# are built from too: the colour map of the mean and the log10 variance, the colour of cells
+# without a finite value, and each overlay style's colour and dashes in drawing order.
+MAP_STYLE = json.loads(Path(__file__).with_name("map_style.json").read_text(encoding="utf-8"))
+COLOUR_MAP = MAP_STYLE["colour_map"]
+MISSING_COLOUR = MAP_STYLE["nonfinite"]
 
 # Symbols (mathtext with DejaVu Sans glyphs).
 SYMBOLS = {
@@ -79,15 +84,21 @@ def outlined(width):
     return [patheffects.withStroke(linewidth=width, foreground="black", alpha=0.8)]
 
 
+LINE_WIDTHS = {"bounding": 1.2, "nonnegative": 0.9, "optimum": 0.9}  # points
+
+
 def line_styles():
-    """Overlay style of each metadata line style."""
-    return {
-        "bounding": dict(color="#ffe100", lw=1.2, path_effects=outlined(2.2)),
-        "nonnegative": dict(color="white", lw=0.9, ls=(0, (4, 2.5)),
-                            path_effects=outlined(1.9)),
-        "optimum": dict(color="#ff5cf0", lw=0.9, ls=(0, (6, 2, 1.5, 2)),
-                        path_effects=outlined(1.9)),
-    }
+    """Overlay style of each metadata line style, in drawing order (later ones on top): the
+    convention's colour and dashes (in line widths, as matplotlib scales them), the figures'
+    widths and a dark outline."""
+    styles = {}
+    for line in MAP_STYLE["lines"]:
+        width = LINE_WIDTHS[line["style"]]
+        styles[line["style"]] = dict(
+            color=line["colour"], lw=width,
+            ls=(0, tuple(line["dashes"])) if line["dashes"] else "solid",
+            path_effects=outlined(width + 1.0))
+    return styles
 
 
 TRUST_STYLE = dict(colors="#ff3b30", linewidths=1.1, linestyles="solid")
@@ -100,23 +111,24 @@ STYLE_LABELS = {
 
 def draw_lines(ax, render, styles=("bounding", "nonnegative", "optimum")):
     """The render's overlay polylines of the given styles (clipped to the axes)."""
-    st = line_styles()
-    for line in render.lines.values():
-        if line.style in styles and line.style in st:
-            ax.plot(line.x, line.y, **st[line.style])
+    for style, kw in line_styles().items():
+        for line in render.lines.values():
+            if line.style == style and style in styles:
+                ax.plot(line.x, line.y, **kw)
 
 
 def draw_vertical_lines(ax, render, styles=("bounding", "nonnegative", "optimum")):
     """One-row planes: a line of constant x (its y spans 0..1) as a vertical line."""
-    st = line_styles()
-    for line in render.lines.values():
-        if line.style in styles and line.style in st and len(line.x) and \
-                np.allclose(line.x, line.x[0]):
-            kw = dict(st[line.style])
-            kw.pop("path_effects", None)
-            if kw["color"] == "white":
-                kw["color"] = "0.35"
-            ax.axvline(line.x[0], **kw)
+    from matplotlib.colors import same_color
+    for style, kw in line_styles().items():
+        for line in render.lines.values():
+            if line.style == style and style in styles and len(line.x) and \
+                    np.allclose(line.x, line.x[0]):
+                kw = dict(kw)
+                kw.pop("path_effects", None)
+                if same_color(kw["color"], "white"):  # on the line plot's white background
+                    kw["color"] = "0.35"
+                ax.axvline(line.x[0], **kw)
 
 
 def legend_handles(styles, extra=()):

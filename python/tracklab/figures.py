@@ -25,8 +25,8 @@ estimators, and draws
 
 each as PNG, PDF (TrueType fonts, maps at their native resolution) and a JSON manifest.
 Maps have the estimator's x parameter horizontal and its y parameter growing upwards in
-physical units, with the overlay lines the metadata carry (yellow: smallest bounding
-majorant; white dashed: edge of non-negative weights; magenta: best constant control).
+physical units, with the overlay lines the metadata carry, in the colours of the colour
+convention (README.md; python/tracklab/map_style.json).
 
 Fixed colour ranges (values outside clamp to the end colours):
 
@@ -204,18 +204,19 @@ def _log10_relsd(r):
     return r.grid("ref_log10_relsd_variance")
 
 
-MEAN = MapKind("mean", "mean (measured)", "mean", "mean, 0 to 2T", "viridis",
+MEAN = MapKind("mean", "mean (measured)", "mean", "mean, 0 to 2T", P.COLOUR_MAP,
                lambda r: r.grid("mean") / r.transmittance,
                lambda t: (0.0, MEAN_RANGE_FACTOR),
                ticks=lambda t: ([0.0, 1.0, 2.0], ["0", "T", "2T"]))
 _VAR_TICKS = ([-4.0, -2.0, 0.0, 2.0, 4.0], None)
 LOG10_VARIANCE = MapKind("log10_variance", "log10 var. (measured)", "log10 var.",
-                         "log10 variance\n(measured)", "viridis", lambda r: r.grid("log10_variance"),
+                         "log10 variance\n(measured)", P.COLOUR_MAP,
+                         lambda r: r.grid("log10_variance"),
                          lambda t: LOG10_VARIANCE_RANGE,
                          lines=("bounding", "nonnegative", "optimum"),
                          ticks=lambda t: _VAR_TICKS)
 ANALYTIC_LOG10_VARIANCE = MapKind("analytic_log10_variance", "log10 var. (analytic)",
-                                  "analytic", "log10 variance\n(analytic)", "viridis",
+                                  "analytic", "log10 variance\n(analytic)", P.COLOUR_MAP,
                                   lambda r: r.grid("ref_log10_variance"),
                                   lambda t: LOG10_VARIANCE_RANGE,
                                   lines=("bounding", "nonnegative", "optimum"),

@@ -41,17 +41,17 @@ def panel_values(r):
     mean = r.grid("mean")
     if t:
         panels.append(("mean", "mean", mean / t, (0.0, MEAN_RANGE_FACTOR),
-                       "viridis", "mean, 0 to 2T", ("bounding", "nonnegative"), False,
+                       P.COLOUR_MAP, "mean, 0 to 2T", ("bounding", "nonnegative"), False,
                        ([0, 1, 2], ["0", "T", "2T"])))
     else:
         lo, hi = P.finite_range(mean, step=0.05)
-        panels.append(("mean", "mean", mean, (lo, hi), "viridis", "mean",
+        panels.append(("mean", "mean", mean, (lo, hi), P.COLOUR_MAP, "mean",
                        ("bounding", "nonnegative"), False, None))
     with np.errstate(divide="ignore", invalid="ignore"):
         logv = r.grid("log10_variance") if r.has("log10_variance") else \
             np.log10(r.grid("variance"))
     panels.append(("log10_variance", "log10 variance", logv,
-                   P.finite_range(logv), "viridis", "log10 variance",
+                   P.finite_range(logv), P.COLOUR_MAP, "log10 variance",
                    ("bounding", "nonnegative", "optimum"), False, None))
     if r.has("zscore"):
         z, label = r.grid("zscore"), "z = (mean \u2212 E) / s.e."

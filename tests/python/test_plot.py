@@ -7,7 +7,9 @@ program:
 plot: a CSV profile with custom axes (CSV, EXR, .tlp), a one-row estimator, a two-
 parameter estimator with an integer axis, PNG and PDF in both layouts (TrueType fonts,
 maps at native resolution); convergence from a snapshot render (CSV and .tlp, chosen and
-default configurations); input errors exit 2 with one stderr line and write nothing.
+default configurations); input errors exit 2 with one stderr line and write nothing. The
+program's bare PNG maps (render --png) against matplotlib's reading of the one colour
+convention (python/tracklab/map_style.json).
 """
 
 import shutil
@@ -34,7 +36,7 @@ prof.write_text("# a table profile\nz,mu\n0,1\n0.3,4\n0.6,0.5\n1,2\n")
 MED = WORK / "med"
 testlib.render(TRACKLAB, "--profile", prof, "--transmittance", "none", "--mubar", "0.5:8",
                "--mu-c", "-2:6", "--size", "20x10", "--samples", "1024", "--csv",
-               f"{MED}.csv", "--partial", f"{MED}.tlp",
+               f"{MED}.csv", "--partial", f"{MED}.tlp", "--png", MED,
                *(["--exr", f"{MED}.exr"] if HAVE_EXR else []))
 ONE = WORK / "delta.csv"
 testlib.render(TRACKLAB, "--estimator", "delta", "--profile", "spike", "--size", "24x1",
@@ -85,6 +87,42 @@ def t_csv_profile_custom_axes():
     plot_ok(f"{MED}.csv", WORK / "o" / "med.png")
     plot_ok(f"{MED}.csv", WORK / "o" / "med.pdf", plane=(20, 10))
     plot_ok(f"{MED}.csv", WORK / "o" / "med_col.png", "--layout", "column", width_in=3.4)
+
+
+def t_bare_maps_follow_the_convention():
+    """render --png: one pixel per configuration; each pixel is matplotlib's colour map at
+    its configuration's value (the CSV's, over the fixed range), clamped as the plots clamp,
+    NaN in the convention's colour, or the colour of an overlay style the map draws; the
+    optimum only on the variance map, over the mean map's lines."""
+    sys.path.insert(0, str(testlib.PACKAGE_DIR))
+    import numpy as np
+    from matplotlib import colormaps
+    from PIL import Image
+    import tracklab
+    from tracklab import _plotting as P
+    r = tracklab.load(f"{MED}.csv")
+    cmap = colormaps[P.COLOUR_MAP].with_extremes(bad=P.MISSING_COLOUR)
+    colour = {s["style"]: tuple(int(s["colour"][i:i + 2], 16) for i in (1, 3, 5))
+              for s in P.MAP_STYLE["lines"]}
+    for quantity, (lo, hi), styles in (
+            ("mean", (0.0, 2.0 * r.transmittance), {"bounding", "nonnegative"}),
+            ("log10_variance", (-4.0, 4.0), {"bounding", "nonnegative", "optimum"})):
+        with Image.open(f"{MED}.{quantity}.png") as image:
+            pixels = np.asarray(image.convert("RGB")).astype(int)
+            assert image.text["range"] == f"{lo:.6g}:{hi:.6g}", image.text
+        values = r.grid(quantity)
+        assert pixels.shape == values.shape + (3,), (pixels.shape, values.shape)
+        with np.errstate(invalid="ignore"):
+            shown = (np.clip(values, lo, hi) - lo) / (hi - lo)
+        want = np.round(cmap(shown)[..., :3] * 255).astype(int)
+        cell = (pixels == want).all(axis=2)
+        line = {s: (pixels == colour[s]).all(axis=2) & ~cell for s in colour}
+        unexplained = ~cell & ~np.logical_or.reduce([line[s] for s in styles])
+        assert not unexplained.any(), (quantity, np.argwhere(unexplained)[:5].tolist(),
+                                       pixels[unexplained][:5].tolist())
+        assert cell.sum() > values.size // 2, (quantity, cell.sum())
+        assert line["bounding"].sum() >= 10, (quantity, line["bounding"].sum())
+        assert line["optimum"].any() == ("optimum" in styles), quantity
 
 
 def t_exr_and_partial():
