@@ -75,9 +75,9 @@ expect_status 2 "--json a\x0ab.json: the name is not UTF-8 text" -- $r --json $'
 expect_status 2 "--exr caf\xc3\xa9.dat writes to the same file as another output" -- \
     $r --csv $'caf\xc3\xa9.dat' --exr $'caf\xc3\xa9.dat'
 # '-' is standard output, which cannot take two PNG files.
-expect_status 2 "--png -: the previews are two PNG files, which cannot go to standard output" -- $r --png -
+expect_status 2 "--png -: the maps are two PNG files, which cannot go to standard output" -- $r --png -
 mkfifo "$WORK/previews.fifo"
-expect_status 2 "--png $WORK/previews.fifo: the previews are two PNG files, which cannot go to" -- \
+expect_status 2 "--png $WORK/previews.fifo: the maps are two PNG files, which cannot go to" -- \
     $r --png "$WORK/previews.fifo"
 if [ -z "$(find "$WORK" -name 'previews.fifo.*')" ]; then pass; else fail "--png FIFO wrote $(find "$WORK" -name 'previews.fifo.*')"; fi
 # plot checks its output as render does, before any plotting (so without Python), and

@@ -21,7 +21,7 @@ function(tracklab_map_style json output)
     string(JSON dash_count LENGTH "${text}" lines ${i} dashes)
     math(EXPR odd "${dash_count} % 2")
     if(odd OR dash_count GREATER 8)
-      message(FATAL_ERROR "${json}: line ${style}: dashes must be on/off pairs, at most 4")
+      message(FATAL_ERROR "${json}: line ${style}: dashes must be on/off pairs, at most 4 pairs")
     endif()
     set(dashes "0") # C11 has no empty initialiser
     if(dash_count GREATER 0)

@@ -19,7 +19,7 @@ void preview_paths(const char *option, const char *base, char *mean_path, char *
     /* Not a file named "-.mean.png", nor "/dev/stdout.mean.png" beside a device. */
     if (strcmp(base, "-") == 0 ||
         (stat(base, &info) == 0 && !S_ISREG(info.st_mode) && !S_ISDIR(info.st_mode)))
-        tl_usage_error("%s %s: the previews are two PNG files, which cannot go to standard "
+        tl_usage_error("%s %s: the maps are two PNG files, which cannot go to standard "
                        "output, a device or a FIFO; give a file name base such as DIR/plane",
                        option, text_quoted(base));
     if (length == 0 || base[length - 1] == '/' || (stat(base, &info) == 0 && S_ISDIR(info.st_mode)))
