@@ -84,7 +84,7 @@ def outlined(width):
     return [patheffects.withStroke(linewidth=width, foreground="black", alpha=0.8)]
 
 
-LINE_WIDTHS = {"bounding": 1.2, "nonnegative": 0.9, "optimum": 0.9}  # points
+LINE_WIDTH, BOUNDING_WIDTH = 0.9, 1.2  # points: the bounding line stands out
 
 
 def line_styles():
@@ -93,7 +93,7 @@ def line_styles():
     widths and a dark outline."""
     styles = {}
     for line in MAP_STYLE["lines"]:
-        width = LINE_WIDTHS[line["style"]]
+        width = BOUNDING_WIDTH if line["style"] == "bounding" else LINE_WIDTH
         styles[line["style"]] = dict(
             color=line["colour"], lw=width,
             ls=(0, tuple(line["dashes"])) if line["dashes"] else "solid",
@@ -121,13 +121,12 @@ def draw_vertical_lines(ax, render, styles=("bounding", "nonnegative", "optimum"
     """One-row planes: a line of constant x (its y spans 0..1) as a vertical line."""
     from matplotlib.colors import same_color
     for style, kw in line_styles().items():
+        kw.pop("path_effects")
+        if same_color(kw["color"], "white"):  # on the line plot's white background
+            kw["color"] = "0.35"
         for line in render.lines.values():
             if line.style == style and style in styles and len(line.x) and \
                     np.allclose(line.x, line.x[0]):
-                kw = dict(kw)
-                kw.pop("path_effects", None)
-                if same_color(kw["color"], "white"):  # on the line plot's white background
-                    kw["color"] = "0.35"
                 ax.axvline(line.x[0], **kw)
 
 
