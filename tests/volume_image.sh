@@ -31,6 +31,15 @@ assert len(empty) == int(sys.argv[2]), (len(empty), sys.argv[2])
 assert all(float(r["cost"]) > 0 for r in rows if float(r["depth"]) > 0.0)' \
     sphere.csv "$(csv_meta sphere.csv empty_rays)" && pass || fail "the sphere's empty rays"
 
+# The bare PNG maps of an image: one pixel per ray.
+"$TRACKLAB" render -q --volume cloud --size 7x5 --samples 1024 --png maps --csv maps.csv &&
+    python3 -c 'import struct, sys
+for path in sys.argv[1:]:
+    with open(path, "rb") as f:
+        head = f.read(24)
+    assert head[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", head[16:24]) == (7, 5), path
+' maps.mean.png maps.log10_variance.png && pass || fail "the PNG maps of an image"
+
 # Without --control the control is the volume's mean; none gives ratio tracking.
 "$TRACKLAB" render -q --volume cloud --size 4x4 --samples 1024 --control none --csv none.csv
 [ "$(csv_meta none.csv mu_c)" = 0 ] && csv_meta none.csv image_choice | grep -q "control none" &&

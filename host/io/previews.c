@@ -79,6 +79,11 @@ static void write_map(const char *path, const struct result *r, const double *va
         y_lo = y_hi - y_span * t->y1 / run->plane.height;
         y_hi = top;
     }
+    if (run->rays) { /* an image's v runs downwards, and no line is drawn over it */
+        double v_top = y_hi;
+        y_hi = y_lo;
+        y_lo = v_top;
+    }
     struct map_line lines[ESTIMATOR_MAX_OVERLAYS];
     char range[64], transmittance[32], samples[32];
     snprintf(range, sizeof range, "%.6g:%.6g", lo, hi);
@@ -117,7 +122,9 @@ void previews_write(const char *mean_path, const char *variance_path, const stru
         tl_runtime_error("out of memory for a PNG map");
     for (int i = 0; i < count; i++)
         values[i] = result_mean(&r->stats[i]);
-    write_map(mean_path, r, values, "mean", 0.0, 2.0 * r->setup->context.transmittance, 0);
+    /* A plane's means around its T; an image's, transmittances of its rays, from 0 to 1. */
+    double mean_hi = r->run->rays ? 1.0 : 2.0 * r->setup->context.transmittance;
+    write_map(mean_path, r, values, "mean", 0.0, mean_hi, 0);
     for (int i = 0; i < count; i++) {
         double variance = result_variance(&r->stats[i]);
         values[i] = variance > 0.0    ? log10(variance)
