@@ -186,11 +186,11 @@ add_library(tracklab_cli STATIC
   host/cli/command_bench.c
   host/cli/command_info.c
   host/cli/command_merge.c
-  host/cli/command_profile.c
   host/cli/command_figure.c
   host/cli/command_plot.c
   host/cli/command_profile.c
   host/cli/command_render.c
+  host/cli/command_sweep.c
   host/cli/command_volumes.c
   host/cli/option_table.c
   host/cli/python_tools.c

@@ -207,3 +207,5 @@ endif()
 tracklab_script_test(volume_ray volume_ray.sh $<TARGET_FILE:check_plane>)
 # Image runs of every estimator on a built-in: the statistics, the EXR, bad input.
 tracklab_script_test(volume_image volume_image.sh $<TARGET_FILE:check_plane>)
+# The sweep over estimators, majorant grids and controls of an image.
+tracklab_script_test(sweep sweep.sh)

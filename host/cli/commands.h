@@ -14,6 +14,7 @@ int command_columns(int argc, char **argv);
 int command_advise(int argc, char **argv);
 int command_volumes(int argc, char **argv);
 int command_profile(int argc, char **argv);
+int command_sweep(int argc, char **argv);
 int command_help(int argc, char **argv);
 
 /* The Python of the plotting module (configured at build time, or TRACKLAB_PYTHON), and

@@ -26,22 +26,32 @@ struct plane_timing time_plane(const struct run_definition *run, const struct cl
                                const struct variant_request *variant, int repeat,
                                struct moments *stats)
 {
-    if (repeat < 1 || repeat > MAX_REPEAT)
-        repeat = repeat < 1 ? 1 : MAX_REPEAT;
     struct run_setup setup;
     run_setup_build(&setup, run, target->has_fp64);
+    struct plane_timing t = time_setup(&setup, target, variant, repeat, stats);
+    run_setup_free(&setup);
+    return t;
+}
+
+struct plane_timing time_setup(const struct run_setup *setup, const struct cl_target *target,
+                               const struct variant_request *variant, int repeat,
+                               struct moments *stats)
+{
+    if (repeat < 1 || repeat > MAX_REPEAT)
+        repeat = repeat < 1 ? 1 : MAX_REPEAT;
+    const struct run_definition *run = setup->run;
     struct config_class classes[2];
-    config_classes_build(classes, &setup);
+    config_classes_build(classes, setup);
     struct device_runner runner;
-    device_runner_open(&runner, target, &setup, classes, variant);
+    device_runner_open(&runner, target, setup, classes, variant);
     double seconds[MAX_REPEAT];
     struct run_totals totals = {0};
     for (int i = 0; i < repeat; i++) {
         struct run_state state;
-        run_state_init(&state, setup.count, 0, run->samples, NULL, 0);
+        run_state_init(&state, setup->count, 0, run->samples, NULL, 0);
         struct run_loop_options options = {.quiet = 1};
-        run_loop(&state, &setup, &runner, 1, &options, &totals);
-        for (int c = 0; stats && c < setup.count; c++)
+        run_loop(&state, setup, &runner, 1, &options, &totals);
+        for (int c = 0; stats && c < setup->count; c++)
             run_state_result(&state, c, &stats[c]);
         run_state_free(&state);
         seconds[i] = totals.seconds;
@@ -51,7 +61,6 @@ struct plane_timing time_plane(const struct run_definition *run, const struct cl
     t.spread = 0.5 * (seconds[repeat - 1] - seconds[0]); /* sorted by median() */
     device_runner_close(&runner);
     config_classes_free(classes);
-    run_setup_free(&setup);
     return t;
 }
 

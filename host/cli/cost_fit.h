@@ -21,6 +21,11 @@ struct plane_timing time_plane(const struct run_definition *run, const struct cl
                                const struct variant_request *variant, int repeat,
                                struct moments *stats);
 
+/* The same for a setup already built (its closed forms computed once for both). */
+struct plane_timing time_setup(const struct run_setup *setup, const struct cl_target *target,
+                               const struct variant_request *variant, int repeat,
+                               struct moments *stats);
+
 /* The run on half its x range (whole numbers for a count). */
 struct run_definition half_x_plane(const struct run_definition *run);
 

@@ -22,6 +22,7 @@ static const command_function functions[COMMAND_COUNT] = {
     [CMD_ADVISE] = command_advise,
     [CMD_VOLUMES] = command_volumes,
     [CMD_PROFILE] = command_profile,
+    [CMD_SWEEP] = command_sweep,
     [CMD_HELP] = command_help,
 };
 

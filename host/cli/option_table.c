@@ -73,6 +73,13 @@ static const struct command_spec commands[COMMAND_COUNT] = {
                      "axis of the grid (a rotated or sheared transform) are refused."},
     [CMD_HELP] = {"help", "[COMMAND] [--man]", "help on a command; --man prints tracklab(1)",
                   "'tracklab help COMMAND' is 'tracklab COMMAND --help'."},
+    [CMD_SWEEP] = {"sweep", "--volume V [--view AXIS] [--size WxH] [options]",
+                   "image-level error and cost of estimators over majorant grids and controls",
+                   "Renders the view's image (one ray per pixel) for every estimator, majorant\n"
+                   "grid resolution and control of the lists, and writes a table of each one's\n"
+                   "image error (the sum over rays of the variance, or of N times the MSE for\n"
+                   "biased estimators), lookups per ray and kernel seconds, with their products,\n"
+                   "the closed forms' where they exist, and each estimator's best."},
     [CMD_VERSION] = {"version", "", "print the version", "Prints the program's version."},
 };
 
@@ -81,14 +88,14 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
     {OPT_QUIET, "--quiet", 'q', NULL, "only warnings and errors on stderr", 0xFFFFu, NULL},
     {OPT_VERBOSE, "--verbose", 'v', NULL,
      "also the kernels' variants and a line per round (its seconds, each device's busy time)",
-     RUNS | ON(CMD_MERGE) | ON(CMD_ADVISE), NULL},
+     RUNS | ON(CMD_MERGE) | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_ESTIMATOR, "--estimator", 0, "NAME",
      "the estimator (default rrt); 'tracklab estimators' lists them",
      ON(CMD_RENDER) | ON(CMD_BENCH), NULL},
     {OPT_ESTIMATORS, "--estimators", 0, "all|LIST",
      "figure: also render these estimators' planes, then figure 4 and its table;\n"
      "advise: the estimators to advise on (default all)",
-     ON(CMD_FIGURE) | ON(CMD_ADVISE), NULL},
+     ON(CMD_FIGURE) | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_PROFILE, "--profile", 0, "NAME|FILE.csv",
      "const, ramp_up, ramp_down, step, bump, spike, hole, cos, expfall, or a CSV\n"
      "with header 'z,mu' and knots from z=0 to 1 (piecewise linear)",
@@ -101,14 +108,15 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "configurations per plane (default 256x256; one-parameter estimators Wx1 with W\n"
      "the axis' whole numbers or 256); advise --volume without --ray: the view's image,\n"
      "one ray per pixel (default 16x16)",
-     RUNS | ON(CMD_ADVISE), NULL},
+     RUNS | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_SAMPLES, "--samples", 0, "N",
-     "samples per configuration, 2 to 2^48 (default 4096; figure 2048, bench 1024)", RUNS, NULL},
+     "samples per configuration, 2 to 2^48 (default 4096; figure 2048, bench 1024)",
+     RUNS | ON(CMD_SWEEP), NULL},
     {OPT_SEED, "--seed", 0, "S", "random seed, 0 to 4294967295 (default 1)", RUNS | ON(CMD_ADVISE),
      NULL},
     {OPT_STREAM, "--stream", 0, "ESTIMATOR",
      "draw another estimator's random numbers (common random numbers; default its own)",
-     ON(CMD_RENDER) | ON(CMD_BENCH), NULL},
+     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_SWEEP), NULL},
     {OPT_SAMPLING, "--sampling", 0, "NAME",
      "how points are drawn: tracking, poisson, or the estimator's own ('tracklab\n"
      "estimators'; default the estimator's first)",
@@ -123,7 +131,7 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "index from 'tracklab devices', part of a device name, gpu or cpu (the first of\n"
      "that type, else exit 1), a comma-separated list, or 'all' (render); default the\n"
      "first GPU, else the first CPU device",
-     RUNS | ON(CMD_ADVISE), NULL},
+     RUNS | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_LANES, "--lanes", 0, "auto|1|4|8|16",
      "samples in flight per work-item (default auto: the device's native vector width)", RUNS,
      NULL},
@@ -160,7 +168,7 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      ON(CMD_RENDER) | ON(CMD_MERGE), NULL},
     {OPT_CSV, "--csv", 0, "FILE.csv|-",
      "CSV, one row per configuration (advise: per estimator; '-': stdout)",
-     ON(CMD_RENDER) | ON(CMD_MERGE) | ON(CMD_ADVISE), NULL},
+     ON(CMD_RENDER) | ON(CMD_MERGE) | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_PNG, "--png", 0, "BASE",
      "bare maps BASE.mean.png and BASE.log10_variance.png, one pixel per configuration,\n"
      "with the estimator's lines (axes and colour bar: tracklab plot)",
@@ -175,7 +183,7 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
     {OPT_OUT, "--out", 0, "PATH",
      "output directory (figure) or file (plot, volumes make; profile: FILE.csv or '-',\n"
      "the default)",
-     ON(CMD_FIGURE) | ON(CMD_PLOT) | ON(CMD_VOLUMES) | ON(CMD_PROFILE), NULL},
+     ON(CMD_FIGURE) | ON(CMD_PLOT) | ON(CMD_VOLUMES) | ON(CMD_PROFILE) | ON(CMD_SWEEP), NULL},
     {OPT_PLOTS, "--plots", 0, "yes|no",
      "compose the figures with the plotting module (default yes where Python is set up)",
      ON(CMD_FIGURE), NULL},
@@ -190,30 +198,30 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "volumes'; grid 'density' by default) in place of --profile: one ray of it with\n"
      "--ray (its values kept unless --transmittance is given), or for render without\n"
      "--ray an image, one ray per pixel of the view",
-     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE), NULL},
+     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_VIEW, "--view", 0, "+x|-x|+y|-y|+z|-z",
      "the ortho view along a world axis through the volume's trilinear support\n"
      "(default +z)",
-     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE), NULL},
+     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_RAY, "--ray", 0, "U,V",
      "the view's ray through image point (U, V), fractions of the view from its top\n"
      "left corner (default 0.5,0.5)",
      ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE), NULL},
     {OPT_DENSITY_SCALE, "--density-scale", 0, "S",
      "extinction is S times the grid's density (default 1)",
-     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE), NULL},
+     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_MAJORANT_GRID, "--majorant-grid", 0, "N",
      "an image run's majorant grid: N cells per axis over the volume, each bounding mu\n"
      "in it (default and, so far, only 1: one global majorant)",
-     ON(CMD_RENDER), NULL},
+     ON(CMD_RENDER) | ON(CMD_SWEEP), NULL},
     {OPT_MAJORANT_SCALE, "--majorant-scale", 0, "S",
      "an image run's mubar: S times the majorant grid's bound (default 1; below 1 it\n"
      "bounds no longer, where the estimator allows that)",
-     ON(CMD_RENDER), NULL},
+     ON(CMD_RENDER) | ON(CMD_SWEEP), NULL},
     {OPT_CONTROL, "--control", 0, "none|mean|mid|min",
      "an image run's mu_c from the majorant grid's cell: 0, the mean of mu, (min + max)\n"
      "/ 2 or the minorant (default mean)",
-     ON(CMD_RENDER), NULL},
+     ON(CMD_RENDER) | ON(CMD_SWEEP), NULL},
     {OPT_CEILING, "--ceiling", 0, NULL,
      "time only the ceiling kernel (a lookup's irreducible work, every lane busy) and\n"
      "print its lookups/s; every bench prints it beside the estimator's kernel",

@@ -18,6 +18,7 @@ enum command_id {
     CMD_ADVISE,
     CMD_VOLUMES,
     CMD_PROFILE,
+    CMD_SWEEP,
     CMD_HELP,
     CMD_VERSION,
     COMMAND_COUNT

@@ -272,8 +272,7 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
     } else {
         for (int i = 0; i < m->count; i++)
             segmented_ray_profile(args, &volume, &view, &grid, (i % width + 0.5) / width,
-                                  (i / width + 0.5) / height, m->majorant_scale, kind,
-                                  &m->rays[i]);
+                                  (i / width + 0.5) / height, m->majorant_scale, kind, &m->rays[i]);
         majorant_grid_free(&grid);
         majorant_grid_build(&grid, &volume, 1);
     }

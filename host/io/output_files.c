@@ -59,8 +59,8 @@ static volatile sig_atomic_t pending_count;
 static struct planned_input *inputs; /* as many as a merge has parts */
 static int input_count;
 
-static const char *const extensions[FORMAT_COUNT] = {".csv",  ".exr", ".png",
-                                                     ".json", ".tlp", ".pdf"};
+static const char *const extensions[FORMAT_COUNT] = {".csv", ".exr", ".png", ".json",
+                                                     ".tlp", ".pdf", ".md"};
 
 static void discard_on_signal(int signal_number)
 {

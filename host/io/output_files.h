@@ -27,6 +27,7 @@ enum output_format {
     FORMAT_JSON,
     FORMAT_PARTIAL,
     FORMAT_PDF,
+    FORMAT_MARKDOWN,
     FORMAT_COUNT
 };
 

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# tracklab sweep: the table of estimators x majorant grids x controls on a volume's image.
+# Each row's image error against the closed forms' within 5 of its predicted sd (error_z),
+# one best row per estimator, the Markdown table, and bad input.
+#   sweep.sh TRACKLAB
+. "$(dirname "$0")/lib.sh"
+cd "$WORK" || exit 1
+
+if "$TRACKLAB" sweep -q --volume cloud --density-scale 3 --size 8x8 --samples 4096 \
+    --majorant-grid 1,4 --control mean,none --estimators rrt,delta,ray-marching \
+    --csv sweep.csv --out sweep.md && python3 -c 'import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+cases = [(r["estimator"], r["majorant_grid"], r["control"]) for r in rows]
+want = [("rrt", "1", "mean"), ("rrt", "1", "none"), ("rrt", "4", "mean"), ("rrt", "4", "none"),
+        ("delta", "1", "-"), ("delta", "4", "-"), ("ray-marching", "1", "-")]
+assert cases == want, cases
+for r in rows:
+    z = float(r["error_z"])
+    assert math.isfinite(z) and abs(z) < 5, (r["estimator"], r["majorant_grid"], z)
+    assert int(r["rays"]) == 64 and 0 < int(r["empty_rays"]) < 64, r
+    assert abs(float(r["lookups"]) - float(r["ref_lookups"])) < 0.05 * float(r["ref_lookups"]), r
+for name in ("rrt", "delta", "ray-marching"):
+    assert sum(int(r["best"]) for r in rows if r["estimator"] == name) == 1, name
+' sweep.csv && [ "$(grep -c '^| rrt |' sweep.md)" -eq 4 ]; then
+    pass
+else
+    fail "the sweep's table: $(cat sweep.csv 2>/dev/null)"
+fi
+
+expect_status 2 "sweep needs --volume" -- sweep --csv x.csv
+expect_status 2 "--majorant-grid 1,,4: give up to 16 cell counts" -- \
+    sweep --volume cloud --majorant-grid 1,,4 --csv x.csv
+expect_status 2 "--control" -- sweep --volume cloud --control max --csv x.csv
+expect_status 2 "no estimator of --estimators runs on these majorant grids" -- \
+    sweep --volume cloud --estimators jackknife --majorant-grid 4 --csv x.csv
+expect_status 2 "--out x.csv" -- sweep --volume cloud --out x.csv
+finish
