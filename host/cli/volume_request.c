@@ -153,11 +153,17 @@ static void segmented_ray_profile(const struct parsed_args *args, const struct v
     if (!b)
         tl_runtime_error("out of memory for a ray's segments");
     double *rate = b + m + 1, *control = rate + m;
+    int kept = 0; /* cells the ray only grazes (no length) are left out */
     for (int i = 0; i < m; i++) {
-        b[i] = i == 0 ? 0.0 : cells[i].t0; /* the ray spans the support: t from 0 to 1 */
-        rate[i] = scale * cells[i].max * length;
-        control[i] = cell_control(control_kind, cells[i].max, cells[i].min, cells[i].mean) * length;
+        if (!(cells[i].t1 - cells[i].t0 > 1e-12) && m > 1)
+            continue;
+        b[kept] = kept == 0 ? 0.0 : cells[i].t0; /* the ray spans the support: t 0 to 1 */
+        rate[kept] = scale * cells[i].max * length;
+        control[kept] =
+            cell_control(control_kind, cells[i].max, cells[i].min, cells[i].mean) * length;
+        kept++;
     }
+    m = kept;
     b[m] = 1.0;
     free(cells);
     double *z, *mu;
