@@ -136,8 +136,9 @@ foreach(suite loader plot)
 endforeach()
 
 # Independent references in numpy (tests/independent/): what the program computes, derived
-# again from the papers, not from the C.
-foreach(check power_series_variance)
+# again from the papers, not from the C; every estimator's distribution against its numpy
+# implementation, which must also catch a planted 1% bias of its side.
+foreach(check power_series_variance estimator_distributions)
   add_test(NAME independent_${check}
            COMMAND bash -c "${PYTHON_GUARD}"
                    ${TRACKLAB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/independent/${check}.py ${TRACKLAB})
@@ -153,7 +154,8 @@ add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAK
 # Rough seconds on a quiet 2-core machine.
 set_tests_properties(figure_script PROPERTIES COST 250)
 set_tests_properties(rusticl figure_command python_plot PROPERTIES COST 60)
-set_tests_properties(python_loader unbiased_unbiased_ray_marching install PROPERTIES COST 30)
+set_tests_properties(python_loader unbiased_unbiased_ray_marching install independent_estimator_distributions
+                     PROPERTIES COST 30)
 
 get_property(all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${all_tests} PROPERTIES ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 600)

@@ -21,59 +21,22 @@ any mistake in a term of the series (a planted 1% in the variance is 1e-2).
 
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
 
-SHAPES = {
-    "const": lambda z: np.ones_like(z),
-    "ramp_up": lambda z: z,
-    "ramp_down": lambda z: 1.0 - z,
-    "step": lambda z: np.where(z < 0.5, 0.25, 1.0),
-    "bump": lambda z: 0.1 + np.exp(-0.5 * ((z - 0.5) / 0.1) ** 2),
-    "spike": lambda z: 0.05 + np.exp(-0.5 * ((z - 0.32) / 0.02) ** 2),
-    "hole": lambda z: 1.0 - 0.9 * np.exp(-0.5 * ((z - 0.5) / 0.1) ** 2),
-    "cos": lambda z: 1.0 + 0.9 * np.cos(10 * np.pi * z),
-    "expfall": lambda z: np.exp(-5.0 * z),
-}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from estimators import poisson_fixed_order  # noqa: E402
+from media import SHAPES, moments_of, render  # noqa: E402
+
 TOLERANCE = 1e-7
-
-
-def integral(g, lo, hi, intervals=1 << 17):
-    z = np.linspace(lo, hi, intervals + 1)
-    w = np.full(z.size, 2.0)
-    w[1::2] = 4.0
-    w[0] = w[-1] = 1.0
-    # the ends nudged inside: a jump at an end counts with the value of this side
-    inside = np.clip(z, lo + 1e-13, hi - 1e-13)
-    return float(np.sum(w * g(inside)) * (hi - lo) / (3 * intervals))
-
-
-def moments_of(shape, scale):
-    """int mu and int mu^2 (split at the step's jump, so that Simpson stays exact)."""
-    g = SHAPES[shape]
-    pieces = [(0.0, 0.5), (0.5, 1.0)]
-    tau = sum(integral(lambda z: scale * g(z), lo, hi) for lo, hi in pieces)
-    m2 = sum(integral(lambda z: (scale * g(z)) ** 2, lo, hi) for lo, hi in pieces)
-    return tau, m2
-
-
-def fixed_order(lam, threshold):
-    """D: the least n with Poisson(lam)'s CMF(n - 1) >= threshold (CMF(-1) = 0)."""
-    n, cmf, pmf = 0, 0.0, math.exp(-lam)
-    while cmf < threshold:
-        cmf += pmf
-        n += 1
-        pmf *= lam / n
-    return n
 
 
 def variance(lam, mu_c, tau, m2, threshold):
     c = lam + mu_c
     a, b = c - tau, c * c - 2.0 * c * tau + m2
-    d = fixed_order(lam, threshold)
+    d = poisson_fixed_order(lam, threshold)
     count = int(min(1500, 60 + 6 * (b / lam + abs(a) + lam)))
     n = np.arange(count)
     log_fact = np.array([math.lgamma(k + 1.0) for k in n])
@@ -92,21 +55,6 @@ def variance(lam, mu_c, tau, m2, threshold):
     return float(np.sum(diagonal) + cross - math.exp(-2.0 * tau))
 
 
-def read_csv(path):
-    meta, rows = {}, []
-    with open(path) as f:
-        lines = f.read().splitlines()
-    data = [line for line in lines if not line.startswith("#")]
-    for line in lines:
-        if line.startswith("# ") and ": " in line:
-            key, value = line[2:].split(": ", 1)
-            meta[key] = value
-    header = data[0].split(",")
-    for line in data[1:]:
-        rows.append(dict(zip(header, map(float, line.split(",")))))
-    return meta, rows
-
-
 def main():
     tracklab = sys.argv[1]
     failures = compared = 0
@@ -115,10 +63,9 @@ def main():
         for shape in SHAPES:
             for t in ("0.25", "0.05"):
                 out = os.path.join(work, f"{shape}_{t}.csv")
-                subprocess.run([tracklab, "render", "--quiet", "--estimator", "power-series",
-                                "--profile", shape, "--transmittance", t, "--size", "4x3",
-                                "--samples", "16", "--csv", out], check=True)
-                meta, rows = read_csv(out)
+                meta, rows = render(tracklab, out, "--estimator", "power-series", "--profile",
+                                    shape, "--transmittance", t, "--size", "4x3", "--samples",
+                                    "16")
                 tau, m2 = moments_of(shape, float(meta["profile_scale"]))
                 if abs(tau - float(meta["depth"])) > 1e-9 * tau:
                     print(f"FAIL: {shape} T={t}: int mu {tau!r}, program's depth "
