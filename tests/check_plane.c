@@ -5,9 +5,9 @@
  * usage: check_plane [--analytic-tolerance REL] MEASURED.csv [REFERENCE.csv]
  *
  * - analytic columns (parameters, ref_*, flags): relative tolerance 1e-9 by default;
- * - cost (lookups per sample): a Poisson count for the collision-process estimators without
- *   absorption (sd sqrt(mubar / n)), at most Poisson(mubar) collisions for delta and weighted
- *   delta (sd <= sqrt((mubar + mubar^2) / n)), exact for the fixed-cost ones; within 5 sd;
+ * - cost (lookups per sample), for every estimator: within 5 sd of ref_cost, the sd from the
+ *   file's ref_cost_variance (the estimator's own count variance, or its bound for walks
+ *   that stop early), exact where that is 0;
  * - means, where the sample mean is close to normal: from the closed forms, excess kurtosis
  *   below 0.01 (relsd of the sample variance below 0.1) and skewness below 0.1; without
  *   them, the same criteria on the measured fourth and third moments, and, where the
@@ -49,28 +49,6 @@ static double value(const struct csv_table *t, int row, const char *name)
 {
     int c = csv_table_find(t, name);
     return c >= 0 ? csv_value(t, row, c) : NAN;
-}
-
-enum cost_kind { COST_POISSON, COST_BOUNDED, COST_EXACT, COST_UNTESTED };
-
-/* How the lookup count of a sample is distributed, by estimator. */
-static enum cost_kind cost_kind_of(const char *estimator, const char *sampling)
-{
-    if (!strcmp(estimator, "rrt") || !strcmp(estimator, "next-flight") ||
-        (!strcmp(estimator, "power-series") && !strcmp(sampling, "poisson")))
-        return COST_POISSON;
-    if (!strcmp(estimator, "delta") || !strcmp(estimator, "weighted-delta"))
-        return COST_BOUNDED;
-    if (!strcmp(estimator, "ray-marching") || !strcmp(estimator, "jackknife"))
-        return COST_EXACT;
-    return COST_UNTESTED;
-}
-
-/* The first parameter column (mubar for the collision-process estimators). */
-static const char *x_param_of(const struct csv_table *m)
-{
-    const char *x = csv_table_meta(m, "x_param");
-    return x ? x : "mubar";
 }
 
 static void check_analytic(const struct csv_table *m, int mrow, const struct csv_table *r, int rrow)
@@ -130,7 +108,7 @@ int main(int argc, char **argv)
     if (!(m.rows >= rows && rows > 0))
         return check_summary();
     int first = m.rows - rows; /* snapshots come first: the final rows are the last */
-    enum cost_kind cost_kind = cost_kind_of(estimator, sampling);
+    CHECK(csv_table_find(&m, "ref_cost_variance") >= 0, "the CSV lacks ref_cost_variance");
 
     int heavy_total = 0;
     for (int row = 0; row < rows; row++) {
@@ -180,17 +158,14 @@ int main(int argc, char **argv)
                   (isnan(zscore) && isnan(column_z)),
               "row %d: zscore column %.17g, recomputed %.17g", row, zscore, column_z);
 
-        if (cost_kind != COST_UNTESTED) {
-            double mubar = value(&m, mr, x_param_of(&m));
-            double sd = cost_kind == COST_POISSON   ? sqrt(mubar / n)
-                        : cost_kind == COST_BOUNDED ? sqrt((mubar + mubar * mubar) / n)
-                                                    : 0.0;
-            double dev = sd > 0.0 ? fabs(cost - ref_cost) / sd : cost == ref_cost ? 0.0 : INFINITY;
-            s.cost_checked++;
-            s.worst_cost = fmax(s.worst_cost, dev);
-            CHECK(dev < SIGMAS, "row %d: cost %.17g, expected %.17g (%.3g sd)", row, cost, ref_cost,
-                  dev);
-        }
+        double cost_sd = sqrt(value(&m, mr, "ref_cost_variance") / n);
+        double cost_dev = cost_sd > 0.0      ? fabs(cost - ref_cost) / cost_sd
+                          : cost == ref_cost ? 0.0
+                                             : INFINITY;
+        s.cost_checked++;
+        s.worst_cost = fmax(s.worst_cost, cost_dev);
+        CHECK(cost_dev < SIGMAS, "row %d: cost %.17g, expected %.17g (%.3g sd)", row, cost,
+              ref_cost, cost_dev);
 
         double v = isfinite(ref_var) ? ref_var : measured_var;
         int normal;

@@ -419,9 +419,7 @@ static void verify_job(struct job *j, const struct cl_target *target)
                                        : 4.0 * n * v->bias * v->bias * sd_variance +
                                              2.0 * sd_variance * sd_variance));
     v->lookups = result_cost(&m);
-    double cost_variance =
-        j->e->cost_variance ? j->e->cost_variance(&ctx, p->params, run.sampling) : p->lookups;
-    v->lookups_se = sqrt(cost_variance / n);
+    v->lookups_se = sqrt(estimator_cost_variance(j->e, &ctx, p->params, run.sampling) / n);
     v->seconds_per_sample = t.seconds / n;
     v->seconds_per_sample_se = t.spread / n;
     v->efficiency = 1.0 / (v->error * v->seconds_per_sample);

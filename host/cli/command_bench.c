@@ -96,15 +96,11 @@ static void print_side(const struct side *s)
 static int check_lookups(const struct run_setup *setup, const struct side *kernel,
                          const struct side *host, struct json_writer *json)
 {
-    const struct run_definition *run = setup->run;
-    const struct estimator *e = run->estimator;
-    struct estimator_context ctx = {&run->profile, run_transmittance(run)};
-    double expected = 0.0, variance = 0.0, samples = (double)run->samples;
+    double expected = 0.0, variance = 0.0, samples = (double)setup->run->samples;
     for (int i = 0; i < setup->count; i++) {
         const struct config_setup *c = &setup->configs[i];
         expected += samples * c->reference.cost;
-        variance += samples * (e->cost_variance ? e->cost_variance(&ctx, c->params, run->sampling)
-                                                : c->reference.cost);
+        variance += samples * c->reference.cost_variance;
     }
     double deviation = (double)kernel->totals.lookups - expected;
     double z = variance > 0.0                       ? deviation / sqrt(variance)

@@ -114,6 +114,7 @@ static double ref_relsd_variance(const struct result *r, int i, const struct mom
                                    samples > 0 ? samples : (double)r->run->samples);
 }
 REFERENCE_COLUMN(ref_cost, cost)
+REFERENCE_COLUMN(ref_cost_variance, cost_variance)
 
 static double ref_log10_relsd_variance(const struct result *r, int i, const struct moments *m)
 {
@@ -209,6 +210,9 @@ static const struct column table[] = {
     {"ref_log10_relsd_variance", "ref.log10_relsd_variance", "log10 of ref_relsd_variance",
      COLUMN_REAL, ref_log10_relsd_variance, NULL},
     {"ref_cost", "ref.cost", "expected lookups per sample", COLUMN_REAL, ref_cost, NULL},
+    {"ref_cost_variance", "ref.cost_variance",
+     "variance of a sample's lookups (a bound on it for walks that stop early)", COLUMN_REAL,
+     ref_cost_variance, NULL},
     {"efficiency", "mc.efficiency",
      "1 / (variance x cost); for biased estimators the variance is max(variance, N bias^2)",
      COLUMN_REAL, efficiency, NULL},

@@ -39,6 +39,13 @@ const struct estimator *estimator_find(const char *name)
     return NULL;
 }
 
+double estimator_cost_variance(const struct estimator *e, const struct estimator_context *ctx,
+                               const double *params, unsigned sampling)
+{
+    return e->cost_variance ? e->cost_variance(ctx, params, sampling)
+                            : e->expected_points(ctx, params, sampling);
+}
+
 static int registry_index(const struct estimator *e)
 {
     for (int i = 0; i < REGISTRY_COUNT; i++)

@@ -52,6 +52,7 @@ struct estimator_reference {
     double relsd_variance; /* predicted relative sd of the run's N-sample variance (core/run.c
                               fills it from log_kurtosis) */
     double cost;           /* expected lookups per sample */
+    double cost_variance;  /* the variance of a sample's lookup count, or a bound on it */
 };
 
 /* Flags of a configuration (FLAG_*): which side of the estimator's lines it lies on. */
@@ -131,6 +132,9 @@ const char *estimator_ident(const struct estimator *e);
 unsigned estimator_id(const struct estimator *e);
 /* "rrt, delta, ..." for messages. */
 const char *estimator_names(void);
+/* The estimator's cost_variance, that of a Poisson count where it has none. */
+double estimator_cost_variance(const struct estimator *e, const struct estimator_context *ctx,
+                               const double *params, unsigned sampling);
 /* The name of a sampling for this estimator ("tracking", "poisson", or its own). */
 const char *estimator_sampling_name(const struct estimator *e, unsigned sampling);
 /* The index of the parameter called name, or -1. */

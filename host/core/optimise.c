@@ -29,7 +29,7 @@ static void reference_of(const struct estimator *e, unsigned sampling,
                          struct estimator_reference *ref)
 {
     ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
-    ref->relsd_variance = NAN;
+    ref->relsd_variance = ref->cost_variance = NAN; /* the search needs neither */
     ref->cost = e->expected_points(ctx, params, sampling);
     if (e->reference)
         e->reference(ctx, params, sampling, ref);

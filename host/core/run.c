@@ -65,6 +65,7 @@ static const char *setup_config(const struct run_setup *s, struct config_setup *
     struct estimator_reference *ref = &c->reference;
     ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
     ref->cost = c->expected_points;
+    ref->cost_variance = estimator_cost_variance(e, ctx, c->params, run->sampling);
     if (e->reference && closed_forms)
         e->reference(ctx, c->params, run->sampling, ref);
     ref->relsd_variance = relsd_from_log_kurtosis(ref->log_kurtosis, samples);

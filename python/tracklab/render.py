@@ -33,6 +33,7 @@ EXR_CHANNELS = {
     "ref_relsd_variance": "ref.relsd_variance", "log10_variance": "mc.log10_variance",
     "ref_log10_variance": "ref.log10_variance",
     "ref_log10_relsd_variance": "ref.log10_relsd_variance", "ref_cost": "ref.cost",
+    "ref_cost_variance": "ref.cost_variance",
     "efficiency": "mc.efficiency", "ref_efficiency": "ref.efficiency", "bias": "mc.bias",
     "relsd_variance": "mc.relsd_variance", "skewness": "mc.skewness",
 }
