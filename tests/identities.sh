@@ -60,6 +60,12 @@ if paste -d' ' <(csv_columns "$WORK/ps.csv" mean cost) <(csv_columns "$WORK/rrt.
 else
     fail "power series (poisson) and RRT means differ beyond rounding"
 fi
+if cmp -s <(csv_columns "$WORK/ps.csv" ref_mean ref_variance ref_relsd_variance ref_cost ref_cost_variance) \
+    <(csv_columns "$WORK/rrt.csv" ref_mean ref_variance ref_relsd_variance ref_cost ref_cost_variance); then
+    pass
+else
+    fail "power series (poisson) has other closed forms than RRT's"
+fi
 
 # Zero variance. For the constant medium at T = 1/4, mu = ln 4; an axis LO:HI of one
 # configuration sits at (LO + HI) / 2, exactly V for 0:2V.

@@ -88,6 +88,7 @@ TL_FUNC tl_vreal tl_power_series_finish(const tl_power_series_state *s, tl_vmask
 
 #ifdef TL_HOST_ONLY
 #include "core/estimator_kit.h"
+#include "rrt.h" /* rrt_reference: the closed forms of Poisson orders, whatever the list's order */
 
 /* D: the least n with CMF(n - 1) >= threshold for Poisson(lambda), CMF(-1) = 0. */
 static int power_series_fixed_terms(double lambda, double threshold)
@@ -264,8 +265,7 @@ static void power_series_reference(const struct estimator_context *ctx, const do
                                    unsigned sampling, struct estimator_reference *out)
 {
     if (sampling == TL_SAMPLING_POISSON) {
-        const struct estimator *rrt = estimator_find("rrt");
-        rrt->reference(ctx, params, TL_SAMPLING_POISSON, out);
+        rrt_reference(ctx, params, TL_SAMPLING_POISSON, out);
         return;
     }
     double lambda = params[0], mu_c = params[1];
