@@ -1,33 +1,39 @@
 #!/usr/bin/env python3
 """Every estimator's distribution against its second implementation in numpy
-(tests/independent/estimators.py, from the papers), on a few configurations of every
-built-in profile, each side with its own random numbers:
+(tests/independent/estimators.py, from the papers), each side with its own random numbers,
+on a few configurations (PLANES) at T = 0.7 of three built-in profiles per estimator, the
+next three for the next estimator, so that together they cover every profile
+(--all-profiles: every estimator on every profile). For unbiased ray marching, which has no
+closed-form variance, this is the independent check of its distribution.
 
     PYTHON tests/independent/estimator_distributions.py TRACKLAB [--planted-bias F]
-                                                        [--estimators A,B]
+                                   [--estimators A,B] [--all-profiles]
 
 Per configuration, with n samples a side:
 - means: z = (mean_program - mean_numpy) / sqrt(var_p / n + var_np / n + (rounding mean)^2),
   the program's rounding column bounding its arithmetic's relative error;
-- variances: (var_p - var_np) / sqrt((var_p r_p)^2 + (var_np r_np)^2 + (2 rounding var_p)^2),
-  r the relative sd of each sample variance from that side's measured fourth moment;
+- variances: (var_p - var_np) / sqrt((var_p r_p)^2 + (var_np r_np)^2 + (2 rounding var_p)^2
+  + (rounding mean)^4), r the relative sd of each sample variance from that side's measured
+  fourth moment (the rounding terms: a relative error of every sample, as a factor and as
+  noise of its own);
 - for the estimators whose descriptor says unbiased, the numpy mean against the exact
   T = exp(-int mu): the numpy side itself is checked, not only its agreement.
 The rule for heavy tails, where these statistics are not close to normal: a mean is
 compared where the numpy sample's variance has a relative sd below 0.1 and its skewness
-over sqrt(n) is below 0.1, a variance where both sides' relative sds are below 0.1 and
-neither is 0 (an exact configuration has no variance to compare; its means still are, within
-the rounding). Every estimator must have a compared mean, and every built-in estimator a
-numpy implementation.
+over sqrt(n) is below 0.1 (or its variance is 0), a variance where both sides' relative sds
+are below 0.1 and neither variance is 0 (an exact configuration has no variance to compare;
+its means still are, within the rounding). Every estimator must have a compared mean, and
+every estimator tracklab lists a numpy implementation and a plane here.
 
 False alarms: |z| beyond the two-sided Bonferroni bound for a family-wise rate of 1e-3 over
 every planned comparison (skipped ones included). Power: n is sized from a numpy pilot of
-each configuration so that the mean comparison alone sees a 1% bias of either side with
-probability 0.999; at most 2^21 samples, beyond which the configuration is refused as too
-noisy for this check.
+each configuration so that an estimator's mean comparisons, k of them, see a 1% bias of
+either side with probability 0.999 together (each with 1 - 0.001^(1/k)); the report gives
+the probability the samples drawn achieve. At most 2^21 samples a plane, beyond which the
+plane is refused as too noisy for this check.
 
 The planted bias: the same comparisons are made again with the numpy samples times F
-(1.01 by default, --planted-bias), which must fail the mean comparison of every estimator.
+(1.01 by default, --planted-bias), which must fail a mean comparison of every estimator.
 Both sides use fixed seeds, so the outcome is reproducible; the rates above are those of a
 seed drawn at random."""
 
@@ -305,8 +311,8 @@ class Check:
             print(f"  {e}: {means} means (largest |z| {c.largest(e, 'mean'):.2f}), "
                   f"{c.count(e, 'variance')} variances (largest {c.largest(e, 'variance'):.2f}), "
                   f"{c.count(e, 'numpy mean vs T')} numpy means vs T (largest "
-                  f"{c.largest(e, 'numpy mean vs T'):.2f}); a {DETECTED_BIAS:.0%} bias seen with "
-                  f"probability {1.0 - self.missed[e]:.6f}; numpy x {self.planted_bias:g}: "
+                  f"{c.largest(e, 'numpy mean vs T'):.2f}); a {DETECTED_BIAS:.0%} bias missed with "
+                  f"probability {self.missed[e]:.2g}; numpy x {self.planted_bias:g}: "
                   f"{self.caught[e]} of {c.count(e, 'mean', True)} means fail (largest |z| "
                   f"{c.largest(e, 'mean', True):.3g})")
             if not means:
