@@ -60,8 +60,9 @@ if paste -d' ' <(csv_columns "$WORK/ps.csv" mean cost) <(csv_columns "$WORK/rrt.
 else
     fail "power series (poisson) and RRT means differ beyond rounding"
 fi
-if cmp -s <(csv_columns "$WORK/ps.csv" ref_mean ref_variance ref_relsd_variance ref_cost ref_cost_variance) \
-    <(csv_columns "$WORK/rrt.csv" ref_mean ref_variance ref_relsd_variance ref_cost ref_cost_variance); then
+closed_forms=(ref_mean ref_variance ref_relsd_variance ref_cost ref_cost_variance)
+if cmp -s <(csv_columns "$WORK/ps.csv" "${closed_forms[@]}") \
+    <(csv_columns "$WORK/rrt.csv" "${closed_forms[@]}"); then
     pass
 else
     fail "power series (poisson) has other closed forms than RRT's"

@@ -107,7 +107,8 @@ class Sample:
         d2 = d * d
         m2, m3, m4 = float(np.mean(d2)), float(np.mean(d2 * d)), float(np.mean(d2 * d2))
         variance = m2 * n / (n - 1)
-        relsd = math.sqrt(max(m4 - m2 * m2 * (n - 3) / (n - 1), 0.0) / n) / m2 if m2 > 0 else math.nan
+        spread = math.sqrt(max(m4 - m2 * m2 * (n - 3) / (n - 1), 0.0) / n)  # sd of the variance
+        relsd = spread / m2 if m2 > 0 else math.nan
         skewness = m3 / m2**1.5 if m2 > 0 else 0.0
         return cls(n, mean, variance, relsd, skewness)
 
