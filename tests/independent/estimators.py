@@ -53,7 +53,8 @@ def weighted_delta(mu, params, n, rng):
     a = (mu(x) - mu_c) / mubar
     q = np.abs(1.0 - a) / (np.abs(a) + np.abs(1.0 - a))
     null = rng.random(x.shape) < q
-    factor = np.where(present, np.where(null, (1.0 - a) / q, 0.0), 1.0)
+    with np.errstate(invalid="ignore"):  # q = 0 (a = 1) is never null: its 0 / 0 is unused
+        factor = np.where(present, np.where(null, (1.0 - a) / q, 0.0), 1.0)
     return math.exp(-mu_c) * np.prod(factor, axis=1)
 
 
