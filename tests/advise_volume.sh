@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # tracklab advise on volumes: one ray (--ray, a profile; --verify as for profiles) and the
-# image of a view (its rays' errors and costs summed). A given cost model keeps it off the device; the optimum of the
+# image of a view (its rays' errors and costs summed; --verify renders the image). A given cost model keeps it off the device; the optimum of the
 # summed closed forms is at least as efficient as any fixed choice, and a ray's advice is
 # the advice for the same ray exported as a CSV profile.
 #   advise_volume.sh TRACKLAB
@@ -53,8 +53,18 @@ else
     fail "verify on a cloud ray: $(cat err.txt verify.txt)"
 fi
 
-expect_status 2 "--verify measures one ray: give --ray U,V" -- \
-    advise --volume cloud --size 4x4 --cost-model 10,2 --verify
+# --verify on an image: the recommendation rendered on every ray, the figures summed as
+# the prediction sums them.
+if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2 \
+    --estimators rrt,delta,ray-marching --budget 65536 --verify --json image_verify.json \
+    >image_verify.txt 2>err.txt &&
+    python3 "$(dirname "$0")/advise_verified.py" image_verify.json 3 &&
+    grep -q "image 4x4 (12 rays meet density, 4 miss it)" image_verify.txt
+then
+    pass
+else
+    fail "verify on a cloud image: $(cat err.txt image_verify.txt)"
+fi
 expect_status 2 "at most 1024 rays (32x32)" -- advise --volume cloud --size 64x64 --cost-model 10,2
 expect_status 2 "none of the estimators has closed forms for an image" -- \
     advise --volume cloud --size 4x4 --cost-model 10,2 --estimators unbiased-ray-marching

@@ -378,14 +378,29 @@ static int compare_advice(const void *x, const void *y)
                                                                              : 0;
 }
 
-/* Measured against predicted; see struct verification. */
-static void verify_job(struct job *j, const struct cl_target *target)
+/* The image of a volume's view: its rays that meet density, each a profile. */
+struct image {
+    int count, empty, width, height;
+    struct profile *profiles;
+    struct estimator_context *rays;
+    double transmittance; /* the mean over every pixel, empty ones (T = 1) included */
+    char name[320], densest[64], size[32]; /* size: --size, WxH */
+};
+
+/* What a verification measured, before it is held to the prediction. */
+struct measured {
+    struct moments stats; /* one configuration's (an image: unused) */
+    double samples, seconds, spread;
+    double mean, variance, variance_se, bias, bias_se, error, error_se, lookups, lookups_se;
+};
+
+/* The recommendation at the budget: the budget's samples as VERIFY_COPIES copies of the
+ * configuration (at least a chunk each), whose statistics merge into those of one run of all
+ * the samples. */
+static void measure_configuration(struct job *j, const struct cl_target *target,
+                                  struct measured *out)
 {
-    struct advice *a = &j->advice;
-    const struct prediction *p = &a->prediction;
-    struct verification *v = &a->check;
-    /* The budget's samples, as VERIFY_COPIES copies of the configuration (at least a chunk
-     * each), whose statistics merge into those of one run of all the samples. */
+    const struct prediction *p = &j->advice.prediction;
     uint64_t samples = (uint64_t)fmax(p->samples, 2.0);
     int copies = (int)fmax(fmin(VERIFY_COPIES, floor(p->samples / MIN_SAMPLES)), 1.0);
     struct run_definition run = copies_run(j, p->params, copies, samples / (uint64_t)copies);
@@ -397,33 +412,124 @@ static void verify_job(struct job *j, const struct cl_target *target)
     for (int i = 1; i < copies; i++)
         moments_merge(&m, &stats[i]);
     free(stats);
-    samples = m.count + m.nonfinite + m.truncated;
     struct estimator_context ctx = context_of(j);
-    double n = (double)samples;
-    v->samples = n;
-    v->seconds = t.seconds;
-    v->seconds_spread = t.spread;
-    v->mean = result_mean(&m);
-    v->variance = result_variance(&m);
-    v->statistical = !strcmp(advice_trust(a), "trustworthy");
-    double relsd = v->statistical ? p->relsd_variance : result_relsd_variance(&m);
-    double sd_variance = v->statistical ? p->variance : v->variance;
-    v->variance_se = relsd * sd_variance;
-    v->bias = v->mean - ctx.transmittance;
-    v->bias_se = sqrt(sd_variance / n);
+    double n = (double)(m.count + m.nonfinite + m.truncated);
+    int statistical = !strcmp(advice_trust(&j->advice), "trustworthy");
+    double relsd = statistical ? p->relsd_variance : result_relsd_variance(&m);
+    double variance = result_variance(&m), sd_variance = statistical ? p->variance : variance;
+    double bias = result_mean(&m) - ctx.transmittance;
     /* N bias^2 estimated without the sample mean's own spread: E[N b^2] = N bias^2 + Var. */
-    double bias_term = j->e->unbiased ? 0.0 : fmax(n * v->bias * v->bias - v->variance, 0.0);
-    v->error = v->variance + bias_term;
-    v->error_se = sqrt(v->variance_se * v->variance_se +
-                       (j->e->unbiased ? 0.0
-                                       : 4.0 * n * v->bias * v->bias * sd_variance +
-                                             2.0 * sd_variance * sd_variance));
-    v->lookups = result_cost(&m);
-    v->lookups_se = sqrt(estimator_cost_variance(j->e, &ctx, p->params, run.sampling) / n);
-    v->seconds_per_sample = t.seconds / n;
-    v->seconds_per_sample_se = t.spread / n;
+    double bias_term = j->e->unbiased ? 0.0 : fmax(n * bias * bias - variance, 0.0);
+    double cost_variance =
+        j->e->cost_variance ? j->e->cost_variance(&ctx, p->params, run.sampling) : p->lookups;
+    *out = (struct measured){
+        .stats = m,
+        .samples = n,
+        .seconds = t.seconds,
+        .spread = t.spread,
+        .mean = result_mean(&m),
+        .variance = variance,
+        .variance_se = relsd * sd_variance,
+        .bias = bias,
+        .bias_se = sqrt(sd_variance / n),
+        .error = variance + bias_term,
+        .lookups = result_cost(&m),
+        .lookups_se = sqrt(cost_variance / n),
+    };
+    out->error_se = sqrt(
+        out->variance_se * out->variance_se +
+        (j->e->unbiased ? 0.0
+                        : 4.0 * n * bias * bias * sd_variance + 2.0 * sd_variance * sd_variance));
+}
+
+/* The recommendation rendered on the image itself, every ray at the budget's samples, its
+ * figures summed over the rays as the prediction sums them (lookups: of one sample of every
+ * ray). A biased estimator's error is sum N (mean - T)^2, whose expectation is the
+ * predicted sum Var + N bias^2; the standard errors come from the rays' closed forms. */
+static void measure_image(struct job *j, const struct image *im, const struct cl_target *target,
+                          struct measured *out)
+{
+    const struct prediction *p = &j->advice.prediction;
+    const struct estimator *e = j->e;
+    struct parsed_args a = j->args;
+    char values[ESTIMATOR_MAX_PARAMS][32], samples[32];
+    for (int i = 0; i < e->param_count; i++) {
+        snprintf(values[i], sizeof values[i], "%.17g", p->params[i]);
+        a.value[option_for_param(e->params[i].name)] = values[i];
+    }
+    snprintf(samples, sizeof samples, "%.0f", fmax(p->samples, 2.0));
+    a.value[OPT_SAMPLES] = samples;
+    a.value[OPT_RAY] = NULL;
+    a.value[OPT_SIZE] = im->size;
+    struct run_defaults defaults = {e->name, NULL, 0.0, 4096, 0, 0};
+    struct run_request request;
+    run_request_build(&request, &a, &defaults);
+    struct run_setup setup;
+    run_setup_build(&setup, &request.run, target->has_fp64);
+    struct moments *stats = malloc((size_t)setup.count * sizeof *stats);
+    if (!stats)
+        tl_runtime_error("out of memory");
+    struct plane_timing t = time_setup(&setup, target, &request.variant, VERIFY_REPEAT, stats);
+    double n = (double)request.run.samples, variance_var = 0.0, bias_var = 0.0;
+    double error_var = 0.0, lookups = 0.0, cost_var = 0.0;
+    *out = (struct measured){.samples = n, .seconds = t.seconds, .spread = t.spread};
+    for (int i = 0; i < setup.count; i++) {
+        const struct config_setup *c = &setup.configs[i];
+        const struct estimator_reference *ref = &c->reference;
+        double bias = result_mean(&stats[i]) - c->context.transmittance;
+        double ref_bias = e->unbiased ? 0.0 : ref->mean - c->context.transmittance;
+        double sd = ref->relsd_variance * ref->variance;
+        out->mean += result_mean(&stats[i]);
+        out->variance += result_variance(&stats[i]);
+        out->bias += bias;
+        out->error += e->unbiased ? result_variance(&stats[i]) : n * bias * bias;
+        variance_var += c->empty ? 0.0 : sd * sd;
+        bias_var += ref->variance / n;
+        error_var += e->unbiased ? (c->empty ? 0.0 : sd * sd)
+                                 : 2.0 * ref->variance * ref->variance +
+                                       4.0 * n * ref_bias * ref_bias * ref->variance;
+        lookups += (double)stats[i].lookups;
+        cost_var += c->reference.cost_variance / n;
+    }
+    out->variance_se = sqrt(variance_var);
+    out->bias_se = sqrt(bias_var);
+    out->error_se = sqrt(error_var);
+    out->lookups = lookups / n;
+    out->lookups_se = sqrt(cost_var);
+    free(stats);
+    run_setup_free(&setup);
+    run_request_free(&request);
+}
+
+/* Measured against predicted; see struct verification. */
+static void verify_job(struct job *j, const struct image *im, const struct cl_target *target)
+{
+    struct advice *a = &j->advice;
+    const struct prediction *p = &a->prediction;
+    struct verification *v = &a->check;
+    struct measured m;
+    if (im->count)
+        measure_image(j, im, target, &m);
+    else
+        measure_configuration(j, target, &m);
+    double n = m.samples;
+    v->samples = n;
+    v->seconds = m.seconds;
+    v->seconds_spread = m.spread;
+    v->mean = m.mean;
+    v->variance = m.variance;
+    v->statistical = !strcmp(advice_trust(a), "trustworthy");
+    v->variance_se = m.variance_se;
+    v->bias = m.bias;
+    v->bias_se = m.bias_se;
+    v->error = m.error;
+    v->error_se = m.error_se;
+    v->lookups = m.lookups;
+    v->lookups_se = m.lookups_se;
+    v->seconds_per_sample = m.seconds / n;
+    v->seconds_per_sample_se = m.spread / n;
     v->efficiency = 1.0 / (v->error * v->seconds_per_sample);
-    double rel_error = v->error_se / v->error, rel_time = t.spread / t.seconds;
+    double rel_error = v->error_se / v->error, rel_time = m.spread / m.seconds;
     v->efficiency_se = v->efficiency * sqrt(rel_error * rel_error + rel_time * rel_time);
     v->error_z = (v->error - p->error) / hypot(v->error_se, p->error_se);
     v->variance_z = (v->variance - p->variance) / hypot(v->variance_se, p->error_se);
@@ -467,24 +573,12 @@ static int ranking_holds(char *note, size_t size)
     return 1;
 }
 
-/* The image of a volume's view: its rays that meet density, each a profile. */
-struct image {
-    int count, empty, width, height;
-    struct profile *profiles;
-    struct estimator_context *rays;
-    double transmittance; /* the mean over every pixel, empty ones (T = 1) included */
-    char name[320], densest[64];
-};
-
 /* For --volume without --ray: the image's rays (--size, default 16x16) as the medium. The
  * jobs' own runs (calibration, pilots) take the densest ray; estimators without a closed-form
  * variance are left out, since a pilot measures one ray, not an image. */
 static void take_image(struct parsed_args *args, struct image *im, const struct estimator **chosen,
                        int *count)
 {
-    if (args->value[OPT_VERIFY])
-        tl_usage_error("--verify measures one ray: give --ray U,V (an image's advice is "
-                       "predicted from its rays' closed forms)");
     im->width = im->height = IMAGE_SIDE;
     if (args->value[OPT_SIZE])
         parse_size("--size", args->value[OPT_SIZE], &im->width, &im->height);
@@ -514,6 +608,7 @@ static void take_image(struct parsed_args *args, struct image *im, const struct 
              args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", im->width, im->height, im->count,
              im->empty);
     snprintf(im->densest, sizeof im->densest, "%.17g,%.17g", densest[0], densest[1]);
+    snprintf(im->size, sizeof im->size, "%dx%d", im->width, im->height);
     args->value[OPT_RAY] = im->densest;
     args->value[OPT_SIZE] = NULL;
     int kept = 0;
@@ -604,7 +699,7 @@ int command_advise(int argc, char **argv)
             if (!quiet)
                 fprintf(stderr, "tracklab: verifying %s at %.0f samples\n", jobs[k].e->name,
                         jobs[k].advice.prediction.samples);
-            verify_job(&jobs[k], &target);
+            verify_job(&jobs[k], &image, &target);
         }
         r.ranking_holds = ranking_holds(r.ranking_note, sizeof r.ranking_note);
     }

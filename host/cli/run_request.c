@@ -418,7 +418,9 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
     set_kernel_requests(r, args);
     r->quiet = args->value[OPT_QUIET] != NULL;
     r->verbose = args->value[OPT_VERBOSE] != NULL;
-    if (volume_requested(args) && (args->command == CMD_RENDER || args->command == CMD_SWEEP) &&
+    if (volume_requested(args) &&
+        (args->command == CMD_RENDER || args->command == CMD_SWEEP ||
+         args->command == CMD_ADVISE) &&
         !args->value[OPT_RAY]) {
         build_image_run(r, args);
         return;

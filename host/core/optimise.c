@@ -1,8 +1,10 @@
 #include "core/optimise.h"
 
+#include "core/fail.h"
 #include "core/reference_math.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 enum {
@@ -45,6 +47,22 @@ int has_closed_form_variance(const struct estimator *e, unsigned sampling,
     return !isnan(ref.variance);
 }
 
+/* The relative sd of the summed sample variances of an image, N samples per ray, from each
+ * ray's variance and log kurtosis (NaN where one is unknown). */
+static double summed_relsd(const double *variance, const double *log_kurtosis, int count,
+                           double samples)
+{
+    double total = 0.0, spread = 0.0;
+    for (int r = 0; r < count; r++) {
+        double sd = relsd_from_log_kurtosis(log_kurtosis[r], samples) * variance[r];
+        total += variance[r];
+        spread += variance[r] > 0.0 ? sd * sd : 0.0;
+    }
+    return sqrt(spread) / total;
+}
+
+/* An image's figures are its rays' summed: variance, bias and lookups (of one sample of
+ * every ray), and the error sum_r (Var_r + N bias_r^2), N x the image's summed MSE. */
 void predict(const struct estimator *e, unsigned sampling, const struct advise_medium *m,
              const double *params, const struct cost_model *cost, const struct budget *b,
              struct prediction *out)
@@ -52,22 +70,34 @@ void predict(const struct estimator *e, unsigned sampling, const struct advise_m
     memset(out, 0, sizeof *out);
     memcpy(out->params, params, sizeof out->params);
     out->log_kurtosis = NAN; /* of a sum over rays (an image): unknown */
+    double *variance = malloc(2 * (size_t)m->ray_count * sizeof *variance), bias_squares = 0.0;
+    if (!variance)
+        tl_runtime_error("out of memory for the predictions");
+    double *log_kurtosis = variance + m->ray_count;
     for (int r = 0; r < m->ray_count; r++) {
         struct estimator_reference ref;
         reference_of(e, sampling, &m->rays[r], params, &ref);
+        double bias = e->unbiased ? 0.0 : ref.mean - m->rays[r].transmittance;
         out->mean += ref.mean;
         out->variance += ref.variance;
-        out->bias += e->unbiased ? 0.0 : ref.mean - m->rays[r].transmittance;
+        out->bias += bias;
+        bias_squares += bias * bias;
         out->lookups += ref.cost;
+        variance[r] = ref.variance;
+        log_kurtosis[r] = ref.log_kurtosis;
         if (m->ray_count == 1)
             out->log_kurtosis = ref.log_kurtosis;
     }
     out->seconds_per_sample = cost->per_sample + cost->per_lookup * out->lookups;
     out->samples = budget_samples(b, out->seconds_per_sample);
-    out->error = out->variance + out->samples * out->bias * out->bias;
+    out->error = out->variance + out->samples * bias_squares;
     out->mse = out->error / out->samples;
     out->efficiency = 1.0 / (out->error * out->seconds_per_sample);
-    out->relsd_variance = relsd_from_log_kurtosis(out->log_kurtosis, fmax(out->samples, 2.0));
+    out->relsd_variance =
+        m->ray_count == 1
+            ? relsd_from_log_kurtosis(out->log_kurtosis, fmax(out->samples, 2.0))
+            : summed_relsd(variance, log_kurtosis, m->ray_count, fmax(out->samples, 2.0));
+    free(variance);
 }
 
 static void medium_range(const struct advise_medium *m, double *lo, double *hi, double *mean)
