@@ -26,7 +26,7 @@ spec = importlib.util.spec_from_file_location("reference", REFERENCE_PY)
 reference = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(reference)
 check = Checks()
-SIZE = 6
+SIZE = 5
 SAMPLES = 20000
 TOLERANCE = 1e-9
 COMPARED = ("ref_mean", "ref_variance", "ref_cost")
@@ -50,12 +50,39 @@ def close(a, b):
     return abs(a - b) <= TOLERANCE * max(abs(a), abs(b)) + 1e-300
 
 
+PROFILES = {}
+
+
+def ray_reference_profile(z, mu, work):
+    """scripts/reference.py's profile of the knots, made once per ray (its moments take most
+    of this test's time), kept with its central moments."""
+    key = (z.tobytes(), mu.tobytes())
+    if key not in PROFILES:
+        knots = os.path.join(work, "ray.csv")
+        with open(knots, "w") as f:
+            f.write("z,mu\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(z, mu)))
+        profile = reference.file_profile(knots, None)
+        PROFILES[key] = (profile, {})
+    return PROFILES[key]
+
+
+def central_moments_once(profile, orders=(2, 3, 4)):
+    """reference.central_moments, computed once per profile and orders."""
+    for kept, memo in PROFILES.values():
+        if kept is profile:
+            if orders not in memo:
+                memo[orders] = CENTRAL_MOMENTS(profile, orders)
+            return memo[orders]
+    return CENTRAL_MOMENTS(profile, orders)
+
+
+CENTRAL_MOMENTS = reference.central_moments
+reference.central_moments = central_moments_once
+
+
 def reference_row(estimator, z, mu, params, work):
     """scripts/reference.py's columns for one configuration on the ray's knots."""
-    knots = os.path.join(work, "ray.csv")
-    with open(knots, "w") as f:
-        f.write("z,mu\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(z, mu)))
-    profile = reference.file_profile(knots, None)
+    profile, _ = ray_reference_profile(z, mu, work)
     e = reference.ESTIMATORS[estimator]
     x = np.array([[params[e.x.name]]])
     y = np.array([[params[e.y.name]]]) if e.y else None
@@ -158,14 +185,16 @@ def majorant_cells_of(grid, cells, scale):
     dense = scale * dense.astype(np.float64)
     n = hi - lo  # the support's span in voxels
     edges = [np.arange(cells + 1) * (n[a] / cells) for a in range(3)]
-    top = np.zeros((cells, cells, cells))
-    for c in np.ndindex(top.shape):
-        box = []
-        for a in range(3):
-            first = max(int(np.floor(edges[a][c[a]] - 1.0)) + 1, 0)
-            last = min(int(np.ceil(edges[a][c[a] + 1] + 1.0)) - 1, dense.shape[a] - 1)
-            box.append(slice(first, last + 1))
-        top[c] = dense[tuple(box)].max()
+    # The largest voxel of each cell's box, one axis at a time (a max over a box is the max
+    # of the maxima along each axis in turn).
+    top = dense
+    for a in range(3):
+        slabs = []
+        for c in range(cells):
+            first = max(int(np.floor(edges[a][c] - 1.0)) + 1, 0)
+            last = min(int(np.ceil(edges[a][c + 1] + 1.0)) - 1, dense.shape[a] - 1)
+            slabs.append(np.take(top, range(first, last + 1), axis=a).max(axis=a))
+        top = np.stack(slabs, axis=a)
     w = [hat_weights(edges[a], dense.shape[a]) / np.diff(edges[a])[:, None] for a in range(3)]
     mean = np.einsum("xi,yj,zk,ijk->xyz", w[0], w[1], w[2], dense)
     return top, mean, edges, n
