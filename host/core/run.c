@@ -60,7 +60,6 @@ static const char *setup_config(const struct run_setup *s, struct config_setup *
     double samples = (double)run->samples;
     e->kernel_params(ctx, c->params, run->sampling, c->kernel_params);
     c->log_scale = e->log_weight_scale ? e->log_weight_scale(c->params) : 0.0;
-    c->expected_points = e->expected_points(ctx, c->params, run->sampling);
     c->points_quantile = e->points_quantile(ctx, c->params, run->sampling);
     struct estimator_reference *ref = &c->reference;
     ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
@@ -90,25 +89,26 @@ static const char *setup_config(const struct run_setup *s, struct config_setup *
 
 /* The work bound and the cost of the closed forms, checked for every configuration before
  * any closed form is computed: a run refused for either is refused at once, and no closed
- * form takes more than ESTIMATOR_MAX_CLOSED_FORM_WORK steps. Returns the run's lookups. */
-static double check_work(const struct run_setup *s, int closed_forms)
+ * form takes more than ESTIMATOR_MAX_CLOSED_FORM_WORK steps. Fills every configuration's
+ * parameters and expected points (a quadrature for the walks that stop early, so computed
+ * once) and returns the run's lookups. */
+static double check_work(struct run_setup *s, int closed_forms)
 {
     const struct run_definition *run = s->run;
     const struct estimator *e = run->estimator;
     const struct tile *t = &run->tile;
     int tile_width = t->x1 - t->x0;
-    double *lookups = malloc((size_t)s->count * sizeof *lookups);
-    if (!lookups)
-        tl_runtime_error("out of memory for %d configurations", s->count);
     int costly = -1;
     double costly_work = 0.0;
 #pragma omp parallel for schedule(dynamic, 16)
     for (int i = 0; i < s->count; i++) {
-        double params[ESTIMATOR_MAX_PARAMS];
-        run_config_params(run, t->x0 + i % tile_width, t->y0 + i / tile_width, params);
-        lookups[i] = e->expected_points(&s->context, params, run->sampling);
+        struct config_setup *c = &s->configs[i];
+        int ix = t->x0 + i % tile_width, iy = t->y0 + i / tile_width;
+        c->index = iy * run->plane.width + ix;
+        run_config_params(run, ix, iy, c->params);
+        c->expected_points = e->expected_points(&s->context, c->params, run->sampling);
         double work = closed_forms && e->reference && e->closed_form_work
-                          ? e->closed_form_work(&s->context, params, run->sampling)
+                          ? e->closed_form_work(&s->context, c->params, run->sampling)
                           : 0.0;
         if (!(work <= ESTIMATOR_MAX_CLOSED_FORM_WORK)) {
 #pragma omp critical
@@ -120,20 +120,17 @@ static double check_work(const struct run_setup *s, int closed_forms)
     }
     double samples = (double)(run->sample_end - run->sample_begin), total = 0.0;
     for (int i = 0; i < s->count; i++)
-        total += lookups[i] * samples; /* in order: the same sum on every run */
-    free(lookups);
+        total += s->configs[i].expected_points * samples; /* in order: the same sum on every run */
     if (total > (double)run->max_lookups)
         tl_usage_error("this run needs about %.3g lookups (%.3g hours at 1e8 lookups/s), more "
                        "than --max-lookups %.3g; give a larger --max-lookups to run it",
                        total, total / 1e8 / 3600.0, (double)run->max_lookups);
     if (costly >= 0) {
-        double params[ESTIMATOR_MAX_PARAMS];
-        int ix = t->x0 + costly % tile_width, iy = t->y0 + costly / tile_width;
-        run_config_params(run, ix, iy, params);
+        const struct config_setup *c = &s->configs[costly];
         tl_usage_error("%s at pixel (%d, %d) (%s): its closed forms need about %.3g steps, more "
                        "than the %.3g a configuration may take; narrow the axes",
-                       e->name, ix, iy, describe_params(e, params), costly_work,
-                       ESTIMATOR_MAX_CLOSED_FORM_WORK);
+                       e->name, c->index % run->plane.width, c->index / run->plane.width,
+                       describe_params(e, c->params), costly_work, ESTIMATOR_MAX_CLOSED_FORM_WORK);
     }
     return total;
 }
@@ -153,15 +150,11 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
     s->expected_lookups = check_work(s, closed_forms);
     const char *profile_limit[2] = {precision_profile_limit(&run->profile, 0),
                                     precision_profile_limit(&run->profile, 1)};
-    int tile_width = t->x1 - t->x0;
     int refused = -1;
     char why[1200] = "";
 #pragma omp parallel for schedule(dynamic, 16)
     for (int i = 0; i < s->count; i++) {
         struct config_setup *c = &s->configs[i];
-        int ix = t->x0 + i % tile_width, iy = t->y0 + i / tile_width;
-        c->index = iy * run->plane.width + ix;
-        run_config_params(run, ix, iy, c->params);
         const char *limit = setup_config(s, c, profile_limit, device_has_fp64, closed_forms);
         if (limit) {
 #pragma omp critical
