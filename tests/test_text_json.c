@@ -54,18 +54,23 @@ static void test_shortest(void)
     CHECK(bad == 0, "%d doubles do not read back", bad);
 
     /* And with no more significant digits than the fewest that read back (found by trying
-     * every precision of %.*e), over random doubles, short decimals and powers of two. */
-    int longer = 0;
-    for (int i = 0; i < 30000; i++) {
+     * every precision of %.*e), over random doubles, short decimals, powers of two, and
+     * computed values of either sign between 1e-8 and 1e8, as a CSV holds (which the
+     * read-back check decides without strtod). */
+    int longer = 0, unread = 0;
+    for (int i = 0; i < 40000; i++) {
         state = state * 6364136223846793005u + 1442695040888963407u;
         double v;
-        if (i % 3 == 0) {
+        if (i % 4 == 0) {
             uint64_t bits = state ^ (state >> 17);
             memcpy(&v, &bits, sizeof v);
-        } else if (i % 3 == 1) {
+        } else if (i % 4 == 1) {
             v = (double)(state >> 40) / 1000.0;
-        } else {
+        } else if (i % 4 == 2) {
             v = ldexp(1.0, (int)(state >> 53) % 2000 - 1000);
+        } else {
+            double unit = (double)(state >> 11) * 0x1p-53;
+            v = (state & 1 ? -1.0 : 1.0) * pow(10.0, 16.0 * unit - 8.0);
         }
         if (!isfinite(v) || v == 0.0)
             continue;
@@ -78,6 +83,7 @@ static void test_shortest(void)
             fewest++;
         }
         format_shortest(out, v);
+        unread += strtod(out, NULL) != v;
         int digits = 0, leading = 1;
         for (const char *c = out; *c && *c != 'e'; c++)
             if (*c >= '0' && *c <= '9' && !(leading && *c == '0')) {
@@ -90,6 +96,7 @@ static void test_shortest(void)
             digits--;
         longer += digits > fewest;
     }
+    CHECK(unread == 0, "%d doubles do not read back", unread);
     CHECK(longer == 0, "%d doubles written with more digits than they need", longer);
 }
 

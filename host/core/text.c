@@ -1,6 +1,7 @@
 #include "core/text.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,6 +86,29 @@ static int cut_digits(const char *digits, int count, int exponent, int up, char 
     return exponent + 1;
 }
 
+/* Whether the decimal digits[0..count) x 10^(exponent - count + 1), with its sign, reads
+ * back as value, as strtod of its text would say. Where the digits make an integer of at
+ * most 2^53 and the power of ten is at most 10^22, both are doubles and one multiplication
+ * or division rounds their exact product once, as strtod does (Clinger's fast path): most of
+ * a CSV's values, at a fraction of strtod's cost. */
+static int reads_back(const char *digits, int count, int exponent, int negative, double value,
+                      const char *text)
+{
+    static const double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                    1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                    1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const int largest_power = (int)(sizeof powers / sizeof powers[0]) - 1;
+    uint64_t integer = 0;
+    for (int i = 0; i < count; i++)
+        integer = 10 * integer + (uint64_t)(digits[i] - '0');
+    int power = exponent - count + 1;
+    if (integer > (uint64_t)1 << 53 || power > largest_power || power < -largest_power)
+        return strtod(text, NULL) == value;
+    double magnitude =
+        power >= 0 ? (double)integer * powers[power] : (double)integer / powers[-power];
+    return (negative ? -magnitude : magnitude) == value;
+}
+
 /* Whether some count-digit decimal next to the digits reads back as value: the nearer of
  * the two neighbours first (the 17 digits are themselves rounded, so the other can be the
  * one). Writes it into out. */
@@ -100,7 +124,7 @@ static int fits(char *out, double value, int negative, const char *digits, int c
         int up = attempt == 0 ? nearer : !nearer;
         int e = cut_digits(digits, count, exponent, up, rounded);
         write_digits(out, negative, rounded, count, e);
-        if (strtod(out, NULL) == value)
+        if (reads_back(rounded, count, e, negative, value, out))
             return 1;
     }
     return 0;
