@@ -57,7 +57,7 @@ static void test_shortest(void)
      * every precision of %.*e), over random doubles, short decimals, powers of two, and
      * computed values of either sign between 1e-8 and 1e8, as a CSV holds (which the
      * read-back check decides without strtod). */
-    int longer = 0, unread = 0;
+    int longer = 0, unread = 0, mismatched = 0;
     for (int i = 0; i < 40000; i++) {
         state = state * 6364136223846793005u + 1442695040888963407u;
         double v;
@@ -84,6 +84,17 @@ static void test_shortest(void)
         }
         format_shortest(out, v);
         unread += strtod(out, NULL) != v;
+        /* Where all 17 digits are needed, they are those of %.16e. */
+        char seventeen[40], significant[40];
+        snprintf(seventeen, sizeof seventeen, "%.16e", fabs(v));
+        memmove(seventeen + 1, seventeen + 2, strlen(seventeen + 1));
+        *strchr(seventeen, 'e') = '\0';
+        size_t n = 0;
+        for (const char *c = out; *c && *c != 'e'; c++)
+            if (*c >= '0' && *c <= '9' && (n > 0 || *c != '0'))
+                significant[n++] = *c;
+        significant[n] = '\0';
+        mismatched += strlen(significant) == 17 && strcmp(significant, seventeen) != 0;
         int digits = 0, leading = 1;
         for (const char *c = out; *c && *c != 'e'; c++)
             if (*c >= '0' && *c <= '9' && !(leading && *c == '0')) {
@@ -97,6 +108,7 @@ static void test_shortest(void)
         longer += digits > fewest;
     }
     CHECK(unread == 0, "%d doubles do not read back", unread);
+    CHECK(mismatched == 0, "%d doubles written with other 17 digits than %%.16e", mismatched);
     CHECK(longer == 0, "%d doubles written with more digits than they need", longer);
 }
 

@@ -130,6 +130,64 @@ static int fits(char *out, double value, int negative, const char *digits, int c
     return 0;
 }
 
+static int bit_length(unsigned __int128 x)
+{
+    uint64_t high = (uint64_t)(x >> 64), low = (uint64_t)x;
+    return high ? 128 - __builtin_clzll(high) : low ? 64 - __builtin_clzll(low) : 0;
+}
+
+/* The 17 significant digits of |value| rounded to nearest, ties to even (what %.16e
+ * writes), and the decimal exponent of the first: exactly, in 128-bit integers, where
+ * |value| = m 2^q (m of 53 bits) times or over the power of ten fits them (1e-16 to 1e30,
+ * where nearly all of a CSV's values lie), else by snprintf. */
+static int seventeen_digits(double value, char digits[18])
+{
+    double magnitude = fabs(value);
+    int exponent = (int)floor(log10(magnitude));
+    int binary;
+    uint64_t m = (uint64_t)ldexp(frexp(magnitude, &binary), 53);
+    int q = binary - 53;
+    const unsigned __int128 low = (unsigned __int128)10000000000000000u, high = 10 * low;
+    for (int attempt = 0; attempt < 2 && exponent >= -16 && exponent <= 30; attempt++) {
+        /* D = m 2^q / 10^k, k = exponent - 16, as an integer part and a remainder over a
+         * denominator, both powers of two and five so that nothing is rounded. */
+        int k = exponent - 16, shift = q - k;
+        unsigned __int128 numerator = m, denominator = 1;
+        for (int i = 0; i < -k; i++)
+            numerator *= 5;
+        for (int i = 0; i < k; i++)
+            denominator *= 5;
+        /* Room for the shift, and for twice the remainder. */
+        if (shift >= 0 && bit_length(numerator) + shift <= 127)
+            numerator <<= shift;
+        else if (shift < 0 && bit_length(denominator) - shift <= 126)
+            denominator <<= -shift;
+        else
+            break;
+        unsigned __int128 whole = numerator / denominator, rest = numerator % denominator;
+        if (whole < low || whole >= high) { /* the estimate of the exponent was one off */
+            exponent += whole < low ? -1 : 1;
+            continue;
+        }
+        int up = 2 * rest > denominator || (2 * rest == denominator && (whole & 1));
+        whole += up;
+        if (whole == high) {
+            whole = low;
+            exponent++;
+        }
+        for (int i = 16; i >= 0; i--, whole /= 10)
+            digits[i] = (char)('0' + (int)(whole % 10));
+        digits[17] = '\0';
+        return exponent;
+    }
+    char text[40];
+    snprintf(text, sizeof text, "%.16e", magnitude);
+    digits[0] = text[0];
+    memcpy(digits + 1, text + 2, 16);
+    digits[17] = '\0';
+    return atoi(strchr(text, 'e') + 1);
+}
+
 int format_shortest(char *out, double value)
 {
     if (isnan(value))
@@ -141,14 +199,9 @@ int format_shortest(char *out, double value)
     /* 17 significant digits always read back exactly; find the fewest that still do. Most
      * computed doubles need 16 or 17 (one trial settles 17), numbers people typed far
      * fewer (a search below 15). */
-    char text[40], digits[18], trial[40];
-    snprintf(text, sizeof text, "%.16e", value);
-    int negative = text[0] == '-';
-    const char *t = text + negative;
-    digits[0] = t[0];
-    memcpy(digits + 1, t + 2, 16);
-    digits[17] = '\0';
-    int exponent = atoi(strchr(t, 'e') + 1);
+    char digits[18], trial[40];
+    int negative = signbit(value) != 0;
+    int exponent = seventeen_digits(value, digits);
     int significant = 17;
     while (significant > 1 && digits[significant - 1] == '0')
         significant--;
