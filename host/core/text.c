@@ -157,26 +157,32 @@ static int seventeen_digits(double value, char digits[18])
             numerator *= 5;
         for (int i = 0; i < k; i++)
             denominator *= 5;
-        /* Room for the shift, and for twice the remainder. */
-        if (shift >= 0 && bit_length(numerator) + shift <= 127)
+        /* Room for the shift, and for twice the remainder; a denominator of 2^s alone (the
+         * values below 1e17) divides by shifting. */
+        unsigned __int128 whole, rest;
+        if (shift >= 0 && bit_length(numerator) + shift <= 127) {
             numerator <<= shift;
-        else if (shift < 0 && bit_length(denominator) - shift <= 126)
+            whole = numerator / denominator;
+            rest = numerator % denominator;
+        } else if (shift < 0 && bit_length(denominator) - shift <= 126) {
             denominator <<= -shift;
-        else
+            whole = k <= 0 ? numerator >> -shift : numerator / denominator;
+            rest = k <= 0 ? numerator & (denominator - 1) : numerator % denominator;
+        } else {
             break;
-        unsigned __int128 whole = numerator / denominator, rest = numerator % denominator;
+        }
         if (whole < low || whole >= high) { /* the estimate of the exponent was one off */
             exponent += whole < low ? -1 : 1;
             continue;
         }
         int up = 2 * rest > denominator || (2 * rest == denominator && (whole & 1));
-        whole += up;
-        if (whole == high) {
-            whole = low;
+        uint64_t decimal = (uint64_t)whole + (uint64_t)up;
+        if (decimal == (uint64_t)high) {
+            decimal = (uint64_t)low;
             exponent++;
         }
-        for (int i = 16; i >= 0; i--, whole /= 10)
-            digits[i] = (char)('0' + (int)(whole % 10));
+        for (int i = 16; i >= 0; i--, decimal /= 10)
+            digits[i] = (char)('0' + (int)(decimal % 10));
         digits[17] = '\0';
         return exponent;
     }
