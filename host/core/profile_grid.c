@@ -215,7 +215,9 @@ void profile_grid_split(const struct profile *p, const double *breaks, int break
 {
     const struct profile_grid *grid = &p->grid;
     memset(out, 0, sizeof *out);
-    size_t capacity = (size_t)grid->panel_count * (MAX_BREAK_SPLITS + 1) + 1;
+    /* Room for a few crossings, grown where there are more: an allocation for the most a
+     * grid could have would be mapped and unmapped afresh for every configuration. */
+    size_t capacity = (size_t)grid->panel_count + 1 + 2 * MAX_BREAK_SPLITS;
     out->edges = malloc(capacity * sizeof *out->edges);
     int *source = malloc(capacity * sizeof *source); /* the unsplit panel it copies, or -1 */
     if (!out->edges || !source)
@@ -225,6 +227,13 @@ void profile_grid_split(const struct profile *p, const double *breaks, int break
     for (int panel = 0; panel < grid->panel_count; panel++) {
         double at[MAX_BREAK_SPLITS];
         int crossings = panel_crossings(p, panel, breaks, break_count, at), pieces = 0;
+        if ((size_t)(count + crossings + 1) > capacity) {
+            capacity = 2 * capacity + (size_t)crossings;
+            out->edges = realloc(out->edges, capacity * sizeof *out->edges);
+            source = realloc(source, capacity * sizeof *source);
+            if (!out->edges || !source)
+                tl_runtime_error("out of memory for the profile's quadrature");
+        }
         for (int c = 0; c < crossings; c++)
             if (at[c] > out->edges[count - 1] && at[c] < grid->edges[panel + 1]) {
                 source[count - 1] = -1;
