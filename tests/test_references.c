@@ -4,6 +4,7 @@
 #include "check.h"
 #include "core/estimator.h"
 #include "core/profile.h"
+#include "core/profile_grid.h"
 #include "core/reference_math.h"
 
 #include <complex.h>
@@ -71,6 +72,33 @@ static void test_profile_integrals(void)
     CHECK_CLOSE(tent.depth, 2.0, 1e-13);
     CHECK(tent.mu_min == 1.0 && tent.mu_max == 3.0, "tent extrema %g %g", tent.mu_min, tent.mu_max);
     profile_free(&tent);
+}
+
+/* A split grid with more crossings than panels: a zigzag between 0 and 1 over 400 knot
+ * intervals (800 panels), each crossed at 0.3 once, so that the split outgrows its first
+ * allocation. Every piece is then linear, so the rule integrates |mu - 0.3| exactly:
+ * 0.3^2 / 2 + 0.7^2 / 2 = 0.29 (the unsplit grid is off by 4e-3). */
+static void test_split_grid(void)
+{
+    enum { INTERVALS = 400 };
+    double z[INTERVALS + 1], g[INTERVALS + 1];
+    for (int i = 0; i <= INTERVALS; i++) {
+        z[i] = (double)i / INTERVALS;
+        g[i] = i % 2;
+    }
+    struct profile zigzag;
+    profile_from_knots(&zigzag, "zigzag", z, g, INTERVALS + 1);
+    double level = 0.3;
+    struct profile_grid split;
+    profile_grid_split(&zigzag, &level, 1, &split);
+    CHECK(split.panel_count >= zigzag.grid.panel_count + INTERVALS, "%d panels, want %d or more",
+          split.panel_count, zigzag.grid.panel_count + INTERVALS);
+    double integral = 0.0;
+    for (int k = 0; k < split.node_count; k++)
+        integral += split.weight[k] * fabs(split.g[k] - 0.3);
+    CHECK_CLOSE(integral, 0.29, 1e-12);
+    profile_grid_free(&split);
+    profile_free(&zigzag);
 }
 
 static void test_rrt(void)
@@ -267,6 +295,7 @@ static void test_transmittance_scaling(void)
 int main(void)
 {
     test_profile_integrals();
+    test_split_grid();
     test_rrt();
     test_delta();
     test_weighted_delta();
