@@ -87,6 +87,7 @@ add_custom_target(git_revision
   COMMENT "Reading the git revision")
 
 add_library(tracklab_core STATIC
+  host/core/clock.c
   host/core/columns.c
   host/core/estimator.c
   host/core/estimator_kit.c

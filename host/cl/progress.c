@@ -8,13 +8,6 @@
 
 enum { LOG_INTERVAL_SECONDS = 5 };
 
-double monotonic_seconds(void)
-{
-    struct timespec now;
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    return (double)now.tv_sec + 1e-9 * (double)now.tv_nsec;
-}
-
 void progress_start(struct progress *p, const char *label, int quiet)
 {
     p->label = label;

@@ -2,13 +2,13 @@
 #ifndef TL_PROGRESS_H
 #define TL_PROGRESS_H
 
+#include "core/clock.h"
+
 struct progress {
     const char *label;
     double start, last_report;
     int on_terminal, quiet, shown;
 };
-
-double monotonic_seconds(void);
 
 void progress_start(struct progress *progress, const char *label, int quiet);
 

@@ -253,19 +253,22 @@ void render_job_dry_run(const struct render_job *job, const struct cl_target *ta
 /* Where a render's wall time went, for -v: what runs outside the kernels is what a faster
  * kernel cannot win back. */
 struct time_split {
-    double start, setup, builds, writing;
+    double start, builds, writing;
 };
 
-static void report_time_split(const struct time_split *s, double kernels)
+static void report_time_split(const struct time_split *s, const struct run_setup *setup,
+                              double kernels)
 {
     double total = monotonic_seconds() - s->start;
     double outside = total - kernels;
+    double rest =
+        outside - setup->closed_form_seconds - setup->planning_seconds - s->builds - s->writing;
     fprintf(stderr,
             "tracklab: time: %.2f s in all; kernels %.2f s, outside them %.2f s (%.0f%%): "
-            "planning and closed forms %.2f s, kernel builds %.2f s, writing %.2f s, the rest "
-            "%.2f s\n",
-            total, kernels, outside, total > 0.0 ? 100.0 * outside / total : 0.0, s->setup,
-            s->builds, s->writing, outside - s->setup - s->builds - s->writing);
+            "closed forms %.2f s, planning %.2f s, kernel builds %.2f s, writing %.2f s, the "
+            "rest %.2f s\n",
+            total, kernels, outside, total > 0.0 ? 100.0 * outside / total : 0.0,
+            setup->closed_form_seconds, setup->planning_seconds, s->builds, s->writing, rest);
 }
 
 void render_job_run(const struct render_job *job, const struct cl_target *targets, int count,
@@ -281,7 +284,6 @@ void render_job_run(const struct render_job *job, const struct cl_target *target
     struct time_split split = {.start = monotonic_seconds()};
     struct run_setup setup;
     run_setup_build(&setup, run, has_fp64);
-    split.setup = monotonic_seconds() - split.start;
     if (!request->quiet && !job->quiet_devices)
         for (int i = 0; i < count; i++)
             fprintf(stderr, "tracklab: device [%d] %s (%s)\n", targets[i].index, targets[i].name,
@@ -350,7 +352,7 @@ void render_job_run(const struct render_job *job, const struct cl_target *target
     split.writing = monotonic_seconds() - writing_start;
     render_report(&result, summary, request->quiet);
     if (request->verbose && !request->quiet)
-        report_time_split(&split, totals.seconds);
+        report_time_split(&split, &setup, totals.seconds);
 
     result_free(&result);
     free(stats);

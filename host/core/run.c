@@ -1,5 +1,6 @@
 #include "core/run.h"
 
+#include "core/clock.h"
 #include "core/fail.h"
 #include "core/reference_math.h"
 
@@ -49,24 +50,31 @@ static void refuse(const struct run_definition *run, const struct config_setup *
                    why, hint);
 }
 
-/* Everything but the Poisson tables, which are shared and so built in order afterwards. */
-static const char *setup_config(const struct run_setup *s, struct config_setup *c,
-                                const char *const profile_limit[2], int device_has_fp64,
-                                int closed_forms)
+/* The closed forms of a configuration, its cost already known: NaN where there are none. */
+static void closed_forms_of(const struct run_setup *s, struct config_setup *c, int closed_forms)
 {
     const struct run_definition *run = s->run;
     const struct estimator *e = run->estimator;
-    const struct estimator_context *ctx = &s->context;
-    double samples = (double)run->samples;
-    e->kernel_params(ctx, c->params, run->sampling, c->kernel_params);
-    c->log_scale = e->log_weight_scale ? e->log_weight_scale(c->params) : 0.0;
-    c->points_quantile = e->points_quantile(ctx, c->params, run->sampling);
     struct estimator_reference *ref = &c->reference;
     ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
     ref->cost = c->expected_points;
     if (e->reference && closed_forms)
-        e->reference(ctx, c->params, run->sampling, ref);
-    ref->relsd_variance = relsd_from_log_kurtosis(ref->log_kurtosis, samples);
+        e->reference(&s->context, c->params, run->sampling, ref);
+    ref->relsd_variance = relsd_from_log_kurtosis(ref->log_kurtosis, (double)run->samples);
+}
+
+/* Everything else but the Poisson tables, which are shared and so built in order afterwards:
+ * the kernel's parameters, the shift (from the closed-form mean) and the precision. */
+static const char *setup_config(const struct run_setup *s, struct config_setup *c,
+                                const char *const profile_limit[2], int device_has_fp64)
+{
+    const struct run_definition *run = s->run;
+    const struct estimator *e = run->estimator;
+    const struct estimator_context *ctx = &s->context;
+    e->kernel_params(ctx, c->params, run->sampling, c->kernel_params);
+    c->log_scale = e->log_weight_scale ? e->log_weight_scale(c->params) : 0.0;
+    c->points_quantile = e->points_quantile(ctx, c->params, run->sampling);
+    const struct estimator_reference *ref = &c->reference;
     double mean = isfinite(ref->mean) && ref->mean > 0.0 ? ref->mean : ctx->transmittance;
     double log_shift = log(mean) - c->log_scale;
     c->shift = exp(log_shift);
@@ -147,7 +155,13 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
     s->configs = calloc((size_t)s->count, sizeof *s->configs);
     if (!s->configs)
         tl_runtime_error("out of memory for %d configurations", s->count);
+    double start = monotonic_seconds();
     s->expected_lookups = check_work(s, closed_forms);
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int i = 0; i < s->count; i++)
+        closed_forms_of(s, &s->configs[i], closed_forms);
+    double planning_start = monotonic_seconds();
+    s->closed_form_seconds = planning_start - start;
     const char *profile_limit[2] = {precision_profile_limit(&run->profile, 0),
                                     precision_profile_limit(&run->profile, 1)};
     int refused = -1;
@@ -155,7 +169,7 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
 #pragma omp parallel for schedule(dynamic, 16)
     for (int i = 0; i < s->count; i++) {
         struct config_setup *c = &s->configs[i];
-        const char *limit = setup_config(s, c, profile_limit, device_has_fp64, closed_forms);
+        const char *limit = setup_config(s, c, profile_limit, device_has_fp64);
         if (limit) {
 #pragma omp critical
             if (refused < 0 || i < refused) {
@@ -181,6 +195,7 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
     }
     if (s->poisson.count == 0)
         poisson_tables_find(&s->poisson, 1.0); /* OpenCL buffers cannot be empty */
+    s->planning_seconds = monotonic_seconds() - planning_start;
 }
 
 void run_setup_build(struct run_setup *s, const struct run_definition *run, int device_has_fp64)

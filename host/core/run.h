@@ -50,6 +50,9 @@ struct run_setup {
     struct poisson_tables poisson;
     int double_count;
     double expected_lookups; /* of the samples in [sample_begin, sample_end) */
+    /* Wall time of the set-up: the closed forms (costs, means, moments) and the rest (the
+     * kernels' parameters, precision, Poisson tables). */
+    double closed_form_seconds, planning_seconds;
 };
 
 /* The parameters of plane pixel (ix, iy): the fixed ones with the axes' values. */
