@@ -7,6 +7,9 @@
 
 #include <stdio.h>
 #include <string.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 typedef int (*command_function)(int argc, char **argv);
 
@@ -25,8 +28,21 @@ static const command_function functions[COMMAND_COUNT] = {
     [CMD_HELP] = command_help,
 };
 
+/* The closed forms allocate and free a few hundred KB of quadrature nodes per configuration
+ * on every thread. glibc gives the free top of a heap back to the system beyond 128 KB and
+ * page-faults it in again for the next configuration: 14% of weighted delta's set-up. Keep
+ * up to 64 MB per heap instead, and take blocks of up to 4 MB from the heap, not from mmap. */
+static void keep_freed_memory(void)
+{
+#ifdef __GLIBC__
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+    mallopt(M_MMAP_THRESHOLD, 4 << 20);
+#endif
+}
+
 int main(int argc, char **argv)
 {
+    keep_freed_memory();
     metadata_set_invocation(argc, argv);
     if (argc < 2) {
         print_usage(stderr);
