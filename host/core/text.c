@@ -1,5 +1,6 @@
 #include "core/text.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -86,27 +87,58 @@ static int cut_digits(const char *digits, int count, int exponent, int up, char 
     return exponent + 1;
 }
 
-/* Whether the decimal digits[0..count) x 10^(exponent - count + 1), with its sign, reads
- * back as value, as strtod of its text would say. Where the digits make an integer of at
- * most 2^53 and the power of ten is at most 10^22, both are doubles and one multiplication
- * or division rounds their exact product once, as strtod does (Clinger's fast path): most of
- * a CSV's values, at a fraction of strtod's cost. */
-static int reads_back(const char *digits, int count, int exponent, int negative, double value,
-                      const char *text)
+static int bit_length(unsigned __int128 x)
 {
-    static const double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                    1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                    1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    const int largest_power = (int)(sizeof powers / sizeof powers[0]) - 1;
-    uint64_t integer = 0;
+    uint64_t high = (uint64_t)(x >> 64), low = (uint64_t)x;
+    return high ? 128 - __builtin_clzll(high) : low ? 64 - __builtin_clzll(low) : 0;
+}
+
+static unsigned __int128 times_power_of_five(unsigned __int128 x, int power)
+{
+    for (int i = 0; i < power; i++)
+        x *= 5;
+    return x;
+}
+
+/* The sign of n 10^p - x 2^r, exactly, in 128-bit integers (n < 2^57, x < 2^56, |p| <= 30),
+ * or 2 where a shift would not fit. */
+static int compare_decimal(uint64_t n, int p, uint64_t x, int r)
+{
+    unsigned __int128 left = p >= 0 ? times_power_of_five(n, p) : n;
+    unsigned __int128 right = p >= 0 ? x : times_power_of_five(x, -p);
+    int shift = p - r; /* the power of two left over on the left */
+    if (shift >= 0 && bit_length(left) + shift <= 127)
+        left <<= shift;
+    else if (shift < 0 && bit_length(right) - shift <= 127)
+        right <<= -shift;
+    else
+        return 2;
+    return (left > right) - (left < right);
+}
+
+/* Whether the decimal digits[0..count) x 10^(exponent - count + 1), of value's sign, reads
+ * back as value, as strtod of its text would say: whether it lies between the midpoints to
+ * value's neighbours (on one, strtod takes the even mantissa), decided exactly in 128-bit
+ * integers for powers of ten up to 10^30 either way and normal values, by strtod else. */
+static int reads_back(const char *digits, int count, int exponent, double value, const char *text)
+{
+    uint64_t n = 0;
     for (int i = 0; i < count; i++)
-        integer = 10 * integer + (uint64_t)(digits[i] - '0');
-    int power = exponent - count + 1;
-    if (integer > (uint64_t)1 << 53 || power > largest_power || power < -largest_power)
+        n = 10 * n + (uint64_t)(digits[i] - '0');
+    int p = exponent - count + 1, binary;
+    double magnitude = fabs(value);
+    uint64_t m = (uint64_t)ldexp(frexp(magnitude, &binary), 53); /* value = m 2^(binary - 53) */
+    if (p < -30 || p > 30 || !(magnitude >= DBL_MIN) || binary > 1000)
         return strtod(text, NULL) == value;
-    double magnitude =
-        power >= 0 ? (double)integer * powers[power] : (double)integer / powers[-power];
-    return (negative ? -magnitude : magnitude) == value;
+    /* The midpoints as multiples of 2^(binary - 55): the gap below a power of two is half. */
+    uint64_t upper = 4 * m + 2, lower = m == (uint64_t)1 << 52 ? 4 * m - 1 : 4 * m - 2;
+    int above_lower = compare_decimal(n, p, lower, binary - 55);
+    int below_upper = compare_decimal(n, p, upper, binary - 55);
+    if (above_lower == 2 || below_upper == 2)
+        return strtod(text, NULL) == value;
+    int even = (m & 1) == 0;
+    return (above_lower > 0 || (above_lower == 0 && even)) &&
+           (below_upper < 0 || (below_upper == 0 && even));
 }
 
 /* Whether some count-digit decimal next to the digits reads back as value: the nearer of
@@ -124,16 +156,10 @@ static int fits(char *out, double value, int negative, const char *digits, int c
         int up = attempt == 0 ? nearer : !nearer;
         int e = cut_digits(digits, count, exponent, up, rounded);
         write_digits(out, negative, rounded, count, e);
-        if (reads_back(rounded, count, e, negative, value, out))
+        if (reads_back(rounded, count, e, value, out))
             return 1;
     }
     return 0;
-}
-
-static int bit_length(unsigned __int128 x)
-{
-    uint64_t high = (uint64_t)(x >> 64), low = (uint64_t)x;
-    return high ? 128 - __builtin_clzll(high) : low ? 64 - __builtin_clzll(low) : 0;
 }
 
 /* The 17 significant digits of |value| rounded to nearest, ties to even (what %.16e
@@ -152,11 +178,8 @@ static int seventeen_digits(double value, char digits[18])
         /* D = m 2^q / 10^k, k = exponent - 16, as an integer part and a remainder over a
          * denominator, both powers of two and five so that nothing is rounded. */
         int k = exponent - 16, shift = q - k;
-        unsigned __int128 numerator = m, denominator = 1;
-        for (int i = 0; i < -k; i++)
-            numerator *= 5;
-        for (int i = 0; i < k; i++)
-            denominator *= 5;
+        unsigned __int128 numerator = times_power_of_five(m, -k);
+        unsigned __int128 denominator = times_power_of_five(1, k);
         /* Room for the shift, and for twice the remainder; a denominator of 2^s alone (the
          * values below 1e17) divides by shifting. */
         unsigned __int128 whole, rest;
