@@ -1,5 +1,6 @@
 #include "core/run.h"
 
+#include "core/clock.h"
 #include "core/fail.h"
 #include "core/reference_math.h"
 #include "core/segments.h"
@@ -63,7 +64,6 @@ static void refuse(const struct run_definition *run, const struct config_setup *
                    why, hint);
 }
 
-/* Everything but the Poisson tables, which are shared and so built in order afterwards. */
 /* An empty ray's configuration: its one value is 1, so T, its mean and every sample are
  * known exactly and nothing runs (run_loop.c fills its moments). */
 static void setup_empty(const struct estimator *e, struct config_setup *c)
@@ -71,7 +71,7 @@ static void setup_empty(const struct estimator *e, struct config_setup *c)
     c->flags = e->flags ? e->flags(&c->context, c->params) : 0u;
     struct estimator_reference *ref = &c->reference;
     ref->mean = 1.0;
-    ref->variance = ref->cost = ref->relsd_variance = 0.0;
+    ref->variance = ref->cost = ref->cost_variance = ref->relsd_variance = 0.0;
     ref->log10_variance = -INFINITY;
     ref->log_kurtosis = NAN;
     c->shift = 1.0;
@@ -79,25 +79,32 @@ static void setup_empty(const struct estimator *e, struct config_setup *c)
     c->use_double = 0;
 }
 
+/* The closed forms of a configuration, its cost already known: NaN where there are none. */
+static void closed_forms_of(const struct run_setup *s, struct config_setup *c, int closed_forms)
+{
+    const struct run_definition *run = s->run;
+    const struct estimator *e = run->estimator;
+    struct estimator_reference *ref = &c->reference;
+    ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
+    ref->cost = c->expected_points;
+    ref->cost_variance = estimator_cost_variance(e, &c->context, c->params, run->sampling);
+    if (e->reference && closed_forms)
+        e->reference(&c->context, c->params, run->sampling, ref);
+    ref->relsd_variance = relsd_from_log_kurtosis(ref->log_kurtosis, (double)run->samples);
+}
+
+/* Everything else but the Poisson tables, which are shared and so built in order afterwards:
+ * the kernel's parameters, the shift (from the closed-form mean) and the precision. */
 static const char *setup_config(const struct run_setup *s, struct config_setup *c,
-                                const char *const run_limit[2], int device_has_fp64,
-                                int closed_forms)
+                                const char *const run_limit[2], int device_has_fp64)
 {
     const struct run_definition *run = s->run;
     const struct estimator *e = run->estimator;
     const struct estimator_context *ctx = &c->context;
-    double samples = (double)run->samples;
     e->kernel_params(ctx, c->params, run->sampling, c->kernel_params);
     c->log_scale = e->log_weight_scale ? e->log_weight_scale(c->params) : 0.0;
-    c->expected_points = e->expected_points(ctx, c->params, run->sampling);
     c->points_quantile = e->points_quantile(ctx, c->params, run->sampling);
-    struct estimator_reference *ref = &c->reference;
-    ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
-    ref->cost = c->expected_points;
-    ref->cost_variance = estimator_cost_variance(e, ctx, c->params, run->sampling);
-    if (e->reference && closed_forms)
-        e->reference(ctx, c->params, run->sampling, ref);
-    ref->relsd_variance = relsd_from_log_kurtosis(ref->log_kurtosis, samples);
+    const struct estimator_reference *ref = &c->reference;
     double mean = isfinite(ref->mean) && ref->mean > 0.0 ? ref->mean : ctx->transmittance;
     double log_shift = log(mean) - c->log_scale;
     c->shift = exp(log_shift);
@@ -121,26 +128,29 @@ static const char *setup_config(const struct run_setup *s, struct config_setup *
 
 /* The work bound and the cost of the closed forms, checked for every configuration before
  * any closed form is computed: a run refused for either is refused at once, and no closed
- * form takes more than ESTIMATOR_MAX_CLOSED_FORM_WORK steps. Returns the run's lookups. */
-static double check_work(const struct run_setup *s, int closed_forms)
+ * form takes more than ESTIMATOR_MAX_CLOSED_FORM_WORK steps. Fills every configuration's
+ * parameters and expected points (a quadrature for the walks that stop early, so computed
+ * once) and returns the run's lookups. */
+static double check_work(struct run_setup *s, int closed_forms)
 {
     const struct run_definition *run = s->run;
     const struct estimator *e = run->estimator;
     const struct tile *t = &run->tile;
     int tile_width = t->x1 - t->x0;
-    double *lookups = malloc((size_t)s->count * sizeof *lookups);
-    if (!lookups)
-        tl_runtime_error("out of memory for %d configurations", s->count);
     int costly = -1;
     double costly_work = 0.0;
 #pragma omp parallel for schedule(dynamic, 16)
     for (int i = 0; i < s->count; i++) {
-        const struct config_setup *c = &s->configs[i];
-        if (c->empty) {
-            lookups[i] = 0.0;
-            continue;
-        }
-        lookups[i] = e->expected_points(&c->context, c->params, run->sampling);
+        struct config_setup *c = &s->configs[i];
+        int ix = t->x0 + i % tile_width, iy = t->y0 + i / tile_width;
+        c->index = iy * run->plane.width + ix;
+        run_config_params(run, ix, iy, c->params);
+        c->context.profile = run_profile_at(run, c->index);
+        c->context.transmittance = exp(-c->context.profile->depth);
+        c->empty = run->rays && !(c->context.profile->mu_max > 0.0);
+        if (c->empty)
+            continue; /* no lookups, no closed forms */
+        c->expected_points = e->expected_points(&c->context, c->params, run->sampling);
         double work = closed_forms && e->reference && e->closed_form_work
                           ? e->closed_form_work(&c->context, c->params, run->sampling)
                           : 0.0;
@@ -154,18 +164,17 @@ static double check_work(const struct run_setup *s, int closed_forms)
     }
     double samples = (double)(run->sample_end - run->sample_begin), total = 0.0;
     for (int i = 0; i < s->count; i++)
-        total += lookups[i] * samples; /* in order: the same sum on every run */
-    free(lookups);
+        total += s->configs[i].expected_points * samples; /* in order: the same sum on every run */
     if (total > (double)run->max_lookups)
         tl_usage_error("this run needs about %.3g lookups (%.3g hours at 1e8 lookups/s), more "
                        "than --max-lookups %.3g; give a larger --max-lookups to run it",
                        total, total / 1e8 / 3600.0, (double)run->max_lookups);
     if (costly >= 0) {
-        int ix = t->x0 + costly % tile_width, iy = t->y0 + costly / tile_width;
+        const struct config_setup *c = &s->configs[costly];
         tl_usage_error("%s at pixel (%d, %d) (%s): its closed forms need about %.3g steps, more "
                        "than the %.3g a configuration may take; narrow the axes",
-                       e->name, ix, iy, describe_params(e, s->configs[costly].params), costly_work,
-                       ESTIMATOR_MAX_CLOSED_FORM_WORK);
+                       e->name, c->index % run->plane.width, c->index / run->plane.width,
+                       describe_params(e, c->params), costly_work, ESTIMATOR_MAX_CLOSED_FORM_WORK);
     }
     return total;
 }
@@ -182,18 +191,16 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
     s->configs = calloc((size_t)s->count, sizeof *s->configs);
     if (!s->configs)
         tl_runtime_error("out of memory for %d configurations", s->count);
-    int tile_width = t->x1 - t->x0;
-    for (int i = 0; i < s->count; i++) {
-        struct config_setup *c = &s->configs[i];
-        int ix = t->x0 + i % tile_width, iy = t->y0 + i / tile_width;
-        c->index = iy * run->plane.width + ix;
-        run_config_params(run, ix, iy, c->params);
-        c->context.profile = run_profile_at(run, c->index);
-        c->context.transmittance = exp(-c->context.profile->depth);
-        c->empty = run->rays && !(c->context.profile->mu_max > 0.0);
-    }
+    double start = monotonic_seconds();
     s->expected_lookups = check_work(s, closed_forms);
-    /* Copied: precision_profile_limit's message lives in a per-thread slot. */
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int i = 0; i < s->count; i++)
+        if (!s->configs[i].empty)
+            closed_forms_of(s, &s->configs[i], closed_forms);
+    double planning_start = monotonic_seconds();
+    s->closed_form_seconds = planning_start - start;
+    /* Copied: precision_profile_limit's message lives in a per-thread slot. An image's rays
+     * are checked one by one (setup_config). */
     char limit_texts[2][512];
     const char *run_limit[2] = {NULL, NULL};
     for (int d = 0; d < 2 && !run->rays; d++) {
@@ -210,7 +217,7 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
             setup_empty(run->estimator, c);
             continue;
         }
-        const char *limit = setup_config(s, c, run_limit, device_has_fp64, closed_forms);
+        const char *limit = setup_config(s, c, run_limit, device_has_fp64);
         if (limit) {
 #pragma omp critical
             if (refused < 0 || i < refused) {
@@ -236,6 +243,7 @@ static void build(struct run_setup *s, const struct run_definition *run, int dev
     }
     if (s->poisson.count == 0)
         poisson_tables_find(&s->poisson, 1.0); /* OpenCL buffers cannot be empty */
+    s->planning_seconds = monotonic_seconds() - planning_start;
 }
 
 void run_setup_build(struct run_setup *s, const struct run_definition *run, int device_has_fp64)

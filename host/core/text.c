@@ -1,6 +1,8 @@
 #include "core/text.h"
 
+#include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,6 +87,60 @@ static int cut_digits(const char *digits, int count, int exponent, int up, char 
     return exponent + 1;
 }
 
+static int bit_length(unsigned __int128 x)
+{
+    uint64_t high = (uint64_t)(x >> 64), low = (uint64_t)x;
+    return high ? 128 - __builtin_clzll(high) : low ? 64 - __builtin_clzll(low) : 0;
+}
+
+static unsigned __int128 times_power_of_five(unsigned __int128 x, int power)
+{
+    for (int i = 0; i < power; i++)
+        x *= 5;
+    return x;
+}
+
+/* The sign of n 10^p - x 2^r, exactly, in 128-bit integers (n < 2^57, x < 2^56, |p| <= 30),
+ * or 2 where a shift would not fit. */
+static int compare_decimal(uint64_t n, int p, uint64_t x, int r)
+{
+    unsigned __int128 left = p >= 0 ? times_power_of_five(n, p) : n;
+    unsigned __int128 right = p >= 0 ? x : times_power_of_five(x, -p);
+    int shift = p - r; /* the power of two left over on the left */
+    if (shift >= 0 && bit_length(left) + shift <= 127)
+        left <<= shift;
+    else if (shift < 0 && bit_length(right) - shift <= 127)
+        right <<= -shift;
+    else
+        return 2;
+    return (left > right) - (left < right);
+}
+
+/* Whether the decimal digits[0..count) x 10^(exponent - count + 1), of value's sign, reads
+ * back as value, as strtod of its text would say: whether it lies between the midpoints to
+ * value's neighbours (on one, strtod takes the even mantissa), decided exactly in 128-bit
+ * integers for powers of ten up to 10^30 either way and normal values, by strtod else. */
+static int reads_back(const char *digits, int count, int exponent, double value, const char *text)
+{
+    uint64_t n = 0;
+    for (int i = 0; i < count; i++)
+        n = 10 * n + (uint64_t)(digits[i] - '0');
+    int p = exponent - count + 1, binary;
+    double magnitude = fabs(value);
+    uint64_t m = (uint64_t)ldexp(frexp(magnitude, &binary), 53); /* value = m 2^(binary - 53) */
+    if (p < -30 || p > 30 || !(magnitude >= DBL_MIN) || binary > 1000)
+        return strtod(text, NULL) == value;
+    /* The midpoints as multiples of 2^(binary - 55): the gap below a power of two is half. */
+    uint64_t upper = 4 * m + 2, lower = m == (uint64_t)1 << 52 ? 4 * m - 1 : 4 * m - 2;
+    int above_lower = compare_decimal(n, p, lower, binary - 55);
+    int below_upper = compare_decimal(n, p, upper, binary - 55);
+    if (above_lower == 2 || below_upper == 2)
+        return strtod(text, NULL) == value;
+    int even = (m & 1) == 0;
+    return (above_lower > 0 || (above_lower == 0 && even)) &&
+           (below_upper < 0 || (below_upper == 0 && even));
+}
+
 /* Whether some count-digit decimal next to the digits reads back as value: the nearer of
  * the two neighbours first (the 17 digits are themselves rounded, so the other can be the
  * one). Writes it into out. */
@@ -100,10 +156,65 @@ static int fits(char *out, double value, int negative, const char *digits, int c
         int up = attempt == 0 ? nearer : !nearer;
         int e = cut_digits(digits, count, exponent, up, rounded);
         write_digits(out, negative, rounded, count, e);
-        if (strtod(out, NULL) == value)
+        if (reads_back(rounded, count, e, value, out))
             return 1;
     }
     return 0;
+}
+
+/* The 17 significant digits of |value| rounded to nearest, ties to even (what %.16e
+ * writes), and the decimal exponent of the first: exactly, in 128-bit integers, where
+ * |value| = m 2^q (m of 53 bits) times or over the power of ten fits them (1e-16 to 1e30,
+ * where nearly all of a CSV's values lie), else by snprintf. */
+static int seventeen_digits(double value, char digits[18])
+{
+    double magnitude = fabs(value);
+    int exponent = (int)floor(log10(magnitude));
+    int binary;
+    uint64_t m = (uint64_t)ldexp(frexp(magnitude, &binary), 53);
+    int q = binary - 53;
+    const unsigned __int128 low = (unsigned __int128)10000000000000000u, high = 10 * low;
+    for (int attempt = 0; attempt < 2 && exponent >= -16 && exponent <= 30; attempt++) {
+        /* D = m 2^q / 10^k, k = exponent - 16, as an integer part and a remainder over a
+         * denominator, both powers of two and five so that nothing is rounded. */
+        int k = exponent - 16, shift = q - k;
+        unsigned __int128 numerator = times_power_of_five(m, -k);
+        unsigned __int128 denominator = times_power_of_five(1, k);
+        /* Room for the shift, and for twice the remainder; a denominator of 2^s alone (the
+         * values below 1e17) divides by shifting. */
+        unsigned __int128 whole, rest;
+        if (shift >= 0 && bit_length(numerator) + shift <= 127) {
+            numerator <<= shift;
+            whole = numerator / denominator;
+            rest = numerator % denominator;
+        } else if (shift < 0 && bit_length(denominator) - shift <= 126) {
+            denominator <<= -shift;
+            whole = k <= 0 ? numerator >> -shift : numerator / denominator;
+            rest = k <= 0 ? numerator & (denominator - 1) : numerator % denominator;
+        } else {
+            break;
+        }
+        if (whole < low || whole >= high) { /* the estimate of the exponent was one off */
+            exponent += whole < low ? -1 : 1;
+            continue;
+        }
+        int up = 2 * rest > denominator || (2 * rest == denominator && (whole & 1));
+        uint64_t decimal = (uint64_t)whole + (uint64_t)up;
+        if (decimal == (uint64_t)high) {
+            decimal = (uint64_t)low;
+            exponent++;
+        }
+        for (int i = 16; i >= 0; i--, decimal /= 10)
+            digits[i] = (char)('0' + (int)(decimal % 10));
+        digits[17] = '\0';
+        return exponent;
+    }
+    char text[40];
+    snprintf(text, sizeof text, "%.16e", magnitude);
+    digits[0] = text[0];
+    memcpy(digits + 1, text + 2, 16);
+    digits[17] = '\0';
+    return atoi(strchr(text, 'e') + 1);
 }
 
 int format_shortest(char *out, double value)
@@ -117,14 +228,9 @@ int format_shortest(char *out, double value)
     /* 17 significant digits always read back exactly; find the fewest that still do. Most
      * computed doubles need 16 or 17 (one trial settles 17), numbers people typed far
      * fewer (a search below 15). */
-    char text[40], digits[18], trial[40];
-    snprintf(text, sizeof text, "%.16e", value);
-    int negative = text[0] == '-';
-    const char *t = text + negative;
-    digits[0] = t[0];
-    memcpy(digits + 1, t + 2, 16);
-    digits[17] = '\0';
-    int exponent = atoi(strchr(t, 'e') + 1);
+    char digits[18], trial[40];
+    int negative = signbit(value) != 0;
+    int exponent = seventeen_digits(value, digits);
     int significant = 17;
     while (significant > 1 && digits[significant - 1] == '0')
         significant--;
