@@ -3,8 +3,8 @@
     python -m tracklab.plot RENDER.csv|.exr|.tlp --out FILE.png|.pdf
                             [--layout page|column] [--dpi N]
 
-(a) measured mean (0 to 2T), (b) measured log10 variance (colour range from the finite
-values' 1st to 99th percentiles), (c) z-score of the mean (-5 to 5; a partial result has
+(a) measured mean (0 to 2T; an image run's, its rays' transmittances, 0 to 1), (b)
+measured log10 variance (colour range from the finite values' 1st to 99th percentiles), (c) z-score of the mean (-5 to 5; a partial result has
 no closed forms, so there it is (mean - T) / the measured standard error), (d) reliability:
 log10 of the predicted relative sd of the sample variance with its 0.1 contour where the
 estimator has closed forms, else the measured one. Maps have the estimator's x parameter
@@ -39,7 +39,10 @@ def panel_values(r):
     t = r.transmittance
     panels = []
     mean = r.grid("mean")
-    if t:
+    if r.metadata.get("medium") == "image":  # every pixel its own ray: transmittances
+        panels.append(("mean", "mean (transmittance)", mean, (0.0, 1.0), P.COLOUR_MAP,
+                       "mean, 0 to 1", (), False, None))
+    elif t:
         panels.append(("mean", "mean", mean / t, (0.0, MEAN_RANGE_FACTOR),
                        P.COLOUR_MAP, "mean, 0 to 2T", ("bounding", "nonnegative"), False,
                        ([0, 1, 2], ["0", "T", "2T"])))

@@ -143,6 +143,19 @@ def t_integer_axis_estimator():
     plot_ok(URM, WORK / "o" / "urm.pdf", "--layout", "column", plane=(12, 8))
 
 
+def t_volume_image():
+    # An image run's pixels are rays: its mean map is their transmittances, 0 to 1, and it
+    # draws no parameter lines.
+    image = WORK / "image.csv"
+    testlib.render(TRACKLAB, "--volume", "cloud", "--size", "9x7", "--samples", "1024",
+                   "--csv", image)
+    plot_ok(image, WORK / "o" / "image.pdf", plane=(9, 7))
+    from tracklab import plot as plot_module
+    from tracklab import render as render_module
+    mean = plot_module.panel_values(render_module.load(image))[0]
+    assert mean[3] == (0.0, 1.0) and mean[6] == (), mean[1:4]
+
+
 def t_convergence():
     for src, extra in ((f"{SNAP}.csv", ()), (f"{SNAP}.tlp", ("--configs", "0,0;6,5;11,9")),
                        (f"{SNAP}.csv", ("--layout", "column"))):
