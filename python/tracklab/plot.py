@@ -4,8 +4,9 @@
                             [--layout page|column] [--dpi N]
 
 (a) measured mean (0 to 2T; an image run's, its rays' transmittances, 0 to 1), (b)
-measured log10 variance (colour range from the finite values' 1st to 99th percentiles), (c) z-score of the mean (-5 to 5; a partial result has
-no closed forms, so there it is (mean - T) / the measured standard error), (d) reliability:
+measured log10 variance (colour range from the finite values' 1st to 99th percentiles),
+(c) z-score of the mean (-5 to 5; a partial result has no closed forms, so there it is
+(mean - T) / the measured standard error), (d) reliability:
 log10 of the predicted relative sd of the sample variance with its 0.1 contour where the
 estimator has closed forms, else the measured one. Maps have the estimator's x parameter
 horizontal and its y parameter growing upwards, with the overlay lines of the metadata;
