@@ -184,6 +184,7 @@ add_library(tracklab_cli STATIC
   host/cli/advise_output.c
   host/cli/cost_cache.c
   host/cli/cost_fit.c
+  host/cli/image_measurement.c
   host/cli/command_bench.c
   host/cli/command_info.c
   host/cli/command_merge.c

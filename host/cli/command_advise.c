@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/cost_cache.h"
 #include "cli/cost_fit.h"
+#include "cli/image_measurement.h"
 #include "cli/run_request.h"
 #include "cli/values.h"
 #include "cli/volume_request.h"
@@ -462,33 +463,26 @@ static void measure_image(struct job *j, const struct image *im, const struct cl
     a.value[OPT_RAY] = NULL;
     a.value[OPT_SIZE] = im->size;
     struct run_defaults defaults = {e->name, NULL, 0.0, 4096, 0, 0};
-    struct run_request request;
-    run_request_build(&request, &a, &defaults);
-    struct run_setup setup;
-    run_setup_build(&setup, &request.run, target->has_fp64);
-    struct moments *stats = malloc((size_t)setup.count * sizeof *stats);
-    if (!stats)
-        tl_runtime_error("out of memory");
-    struct plane_timing t = time_setup(&setup, target, &request.variant, VERIFY_REPEAT, stats);
-    double n = (double)request.run.samples, variance_var = 0.0, bias_var = 0.0;
+    struct image_measurement image;
+    image_measure(&image, &a, &defaults, target, VERIFY_REPEAT);
+    double n = (double)image.request.run.samples, variance_var = 0.0, bias_var = 0.0;
     double error_var = 0.0, lookups = 0.0, cost_var = 0.0;
-    *out = (struct measured){.samples = n, .seconds = t.seconds, .spread = t.spread};
-    for (int i = 0; i < setup.count; i++) {
-        const struct config_setup *c = &setup.configs[i];
-        const struct estimator_reference *ref = &c->reference;
-        double bias = result_mean(&stats[i]) - c->context.transmittance;
-        double ref_bias = e->unbiased ? 0.0 : ref->mean - c->context.transmittance;
-        double sd = ref->relsd_variance * ref->variance;
-        out->mean += result_mean(&stats[i]);
-        out->variance += result_variance(&stats[i]);
-        out->bias += bias;
-        out->error += e->unbiased ? result_variance(&stats[i]) : n * bias * bias;
-        variance_var += c->empty ? 0.0 : sd * sd;
-        bias_var += ref->variance / n;
-        error_var += e->unbiased ? (c->empty ? 0.0 : sd * sd)
-                                 : 2.0 * ref->variance * ref->variance +
-                                       4.0 * n * ref_bias * ref_bias * ref->variance;
-        lookups += (double)stats[i].lookups;
+    *out = (struct measured){
+        .samples = n, .seconds = image.timing.seconds, .spread = image.timing.spread};
+    for (int i = 0; i < image.setup.count; i++) {
+        const struct config_setup *c = &image.setup.configs[i];
+        const struct moments *stats = &image.stats[i];
+        double error, error_ref, ray_error_var;
+        image_ray_error(c, stats, e->unbiased, n, &error, &error_ref, &ray_error_var);
+        double sd = c->empty ? 0.0 : c->reference.relsd_variance * c->reference.variance;
+        out->mean += result_mean(stats);
+        out->variance += result_variance(stats);
+        out->bias += result_mean(stats) - c->context.transmittance;
+        out->error += error;
+        variance_var += sd * sd;
+        bias_var += c->reference.variance / n;
+        error_var += ray_error_var;
+        lookups += (double)stats->lookups;
         cost_var += c->reference.cost_variance / n;
     }
     out->variance_se = sqrt(variance_var);
@@ -496,9 +490,7 @@ static void measure_image(struct job *j, const struct image *im, const struct cl
     out->error_se = sqrt(error_var);
     out->lookups = lookups / n;
     out->lookups_se = sqrt(cost_var);
-    free(stats);
-    run_setup_free(&setup);
-    run_request_free(&request);
+    image_measurement_free(&image);
 }
 
 /* Measured against predicted; see struct verification. */

@@ -7,8 +7,7 @@
 #include "cli/commands.h"
 
 #include "cli/arguments.h"
-#include "cli/cost_fit.h"
-#include "cli/run_request.h"
+#include "cli/image_measurement.h"
 #include "cli/values.h"
 #include "core/fail.h"
 #include "core/result.h"
@@ -74,28 +73,6 @@ static int has_control(const struct estimator *e)
     return 0;
 }
 
-/* Ray i's contribution to the image's error, measured and from the closed forms, and the
- * variance of the measured one (NaN without closed forms). Unbiased estimators: the sample
- * variance. Biased ones: N (mean - T)^2, whose expectation is exactly the N-sample MSE times
- * N, Var + N bias^2, so that the sum over the rays estimates the image's without the upward
- * bias of a per-ray max(Var, N bias^2); its variance is 2 Var^2 + 4 N bias^2 Var (a
- * non-central chi-square of the mean's normal error). */
-static void ray_error(const struct config_setup *c, const struct moments *m, int unbiased, double n,
-                      double *error, double *error_ref, double *error_var)
-{
-    double t = c->context.transmittance, bias = result_mean(m) - t;
-    const struct estimator_reference *ref = &c->reference;
-    double ref_bias = ref->mean - t;
-    *error = unbiased ? result_variance(m) : n * bias * bias;
-    *error_ref = unbiased ? ref->variance : ref->variance + n * ref_bias * ref_bias;
-    double sd = ref->relsd_variance * ref->variance;
-    *error_var = unbiased ? sd * sd
-                          : 2.0 * ref->variance * ref->variance +
-                                4.0 * n * ref_bias * ref_bias * ref->variance;
-    if (c->empty)
-        *error = *error_ref = *error_var = 0.0; /* exact */
-}
-
 static void measure(struct sweep_case *k, const struct parsed_args *args,
                     const struct cl_target *target)
 {
@@ -109,36 +86,28 @@ static void measure(struct sweep_case *k, const struct parsed_args *args,
     struct run_defaults defaults = {k->estimator->name, NULL, 0.0, 4096, 0, 0};
     if (!a.value[OPT_SIZE])
         a.value[OPT_SIZE] = "32x32";
-    struct run_request request;
-    run_request_build(&request, &a, &defaults);
-    struct run_setup setup;
-    run_setup_build(&setup, &request.run, target->has_fp64);
-    struct moments *stats = malloc((size_t)setup.count * sizeof *stats);
-    if (!stats)
-        tl_runtime_error("out of memory for a sweep's image");
-    struct plane_timing t = time_setup(&setup, target, &request.variant, 1, stats);
-    double n = (double)request.run.samples, error_var = 0.0, lookups = 0.0, samples = 0.0;
-    k->rays = setup.count;
+    struct image_measurement m;
+    image_measure(&m, &a, &defaults, target, 1);
+    double n = (double)m.request.run.samples, error_var = 0.0, lookups = 0.0, samples = 0.0;
+    k->rays = m.setup.count;
     k->error = k->error_ref = k->lookups_ref = 0.0;
-    for (int i = 0; i < setup.count; i++) {
-        const struct config_setup *c = &setup.configs[i];
+    for (int i = 0; i < m.setup.count; i++) {
+        const struct config_setup *c = &m.setup.configs[i];
         double e, e_ref, e_var;
-        ray_error(c, &stats[i], k->estimator->unbiased, n, &e, &e_ref, &e_var);
+        image_ray_error(c, &m.stats[i], k->estimator->unbiased, n, &e, &e_ref, &e_var);
         k->empty += c->empty;
         k->error += e;
         k->error_ref += e_ref;
         error_var += e_var;
-        k->lookups_ref += c->reference.cost / setup.count;
-        lookups += (double)stats[i].lookups;
-        samples += (double)(stats[i].count + stats[i].nonfinite + stats[i].truncated);
+        k->lookups_ref += c->reference.cost / m.setup.count;
+        lookups += (double)m.stats[i].lookups;
+        samples += (double)(m.stats[i].count + m.stats[i].nonfinite + m.stats[i].truncated);
     }
     k->samples = samples;
     k->lookups = lookups / samples;
     k->error_z = (k->error - k->error_ref) / sqrt(error_var);
-    k->seconds = t.seconds;
-    free(stats);
-    run_setup_free(&setup);
-    run_request_free(&request);
+    k->seconds = m.timing.seconds;
+    image_measurement_free(&m);
 }
 
 static void mark_best(struct sweep_case *cases, int count)
