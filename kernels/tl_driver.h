@@ -7,7 +7,10 @@
  * Estimator NAME (estimators/NAME.h, registered in estimators/list.h) provides, on lanes:
  *   TL_NAME_POINTS     TL_POINTS_PROCESS (collisions of rate 1 / tl_NAME_step_scale), TL_POINTS_OWN
  *                      (tl_NAME_next), or TL_POINTS_EITHER (own for TL_SAMPLING_OWN)
- *   TL_NAME_DECISIONS(sampling)  1 if it needs a decision uniform per point
+ *   TL_NAME_DECISIONS(sampling)  TL_DECISIONS_NONE, TL_DECISIONS_EVERY_POINT (a decision
+ *                      uniform beside each point's), or TL_DECISIONS_FIRST_BLOCK (only the
+ *                      first four points of a sample read theirs: the driver draws decisions
+ *                      only when some lane is at its first block, the other lanes' being unread)
  *   tl_NAME_params     per-configuration constants, from tl_NAME_prepare(params, config,
  *                      sampling)
  *   tl_NAME_state      per-lane state of a sample
@@ -78,7 +81,8 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
     while (TL_ANY(active)) {
         tl_vreal u[4], decision[4];
         tl_uniforms(u, config->index, low + offset, high, block, seed, stream | TL_PURPOSE_POINTS);
-        if (decides)
+        if (decides == TL_DECISIONS_EVERY_POINT ||
+            (decides == TL_DECISIONS_FIRST_BLOCK && TL_ANY(TL_IMASK(going) & TL_MASK(block == 0u))))
             tl_uniforms(decision, config->index, low + offset, high, block, seed,
                         stream | TL_PURPOSE_DECISIONS);
         else

@@ -12,6 +12,11 @@
 #define TL_POINTS_OWN 1
 #define TL_POINTS_EITHER 2
 
+/* Which points read a decision uniform (TL_NAME_DECISIONS(sampling); see tl_driver.h). */
+#define TL_DECISIONS_NONE 0
+#define TL_DECISIONS_EVERY_POINT 1
+#define TL_DECISIONS_FIRST_BLOCK 2 /* only the points of a sample's first block */
+
 #include "tl_estimator_files.h"
 
 #endif

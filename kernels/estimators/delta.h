@@ -7,7 +7,7 @@
 #define TL_ESTIMATOR_DELTA_H
 
 #define TL_delta_POINTS TL_POINTS_PROCESS
-#define TL_delta_DECISIONS(sampling) 1
+#define TL_delta_DECISIONS(sampling) TL_DECISIONS_EVERY_POINT
 
 typedef struct {
     tl_real mubar, step_scale;

@@ -9,7 +9,7 @@
 #define TL_ESTIMATOR_JACKKNIFE_H
 
 #define TL_jackknife_POINTS TL_POINTS_OWN
-#define TL_jackknife_DECISIONS(sampling) 0
+#define TL_jackknife_DECISIONS(sampling) TL_DECISIONS_NONE
 
 typedef struct {
     tl_u32 steps;

@@ -7,7 +7,7 @@
 #define TL_ESTIMATOR_NEXT_FLIGHT_H
 
 #define TL_next_flight_POINTS TL_POINTS_PROCESS
-#define TL_next_flight_DECISIONS(sampling) 0
+#define TL_next_flight_DECISIONS(sampling) TL_DECISIONS_NONE
 
 typedef struct {
     tl_real mubar, mu_c, step_scale, flight_from_start;

@@ -14,7 +14,8 @@
 #define TL_ESTIMATOR_POWER_SERIES_H
 
 #define TL_power_series_POINTS TL_POINTS_EITHER
-#define TL_power_series_DECISIONS(sampling) ((sampling) != TL_SAMPLING_POISSON)
+#define TL_power_series_DECISIONS(sampling)                                                        \
+    ((sampling) != TL_SAMPLING_POISSON ? TL_DECISIONS_EVERY_POINT : TL_DECISIONS_NONE)
 
 typedef struct {
     tl_u32 poisson;                                /* the order is Poisson: RRT's product */

@@ -8,7 +8,7 @@
 #define TL_ESTIMATOR_RAY_MARCHING_H
 
 #define TL_ray_marching_POINTS TL_POINTS_OWN
-#define TL_ray_marching_DECISIONS(sampling) 0
+#define TL_ray_marching_DECISIONS(sampling) TL_DECISIONS_NONE
 
 typedef struct {
     tl_u32 steps;

@@ -9,7 +9,7 @@
 #define TL_ESTIMATOR_RRT_H
 
 #define TL_rrt_POINTS TL_POINTS_PROCESS
-#define TL_rrt_DECISIONS(sampling) 0
+#define TL_rrt_DECISIONS(sampling) TL_DECISIONS_NONE
 
 typedef struct {
     tl_real mubar, mu_c, step_scale;

@@ -13,7 +13,7 @@
 #define TL_ESTIMATOR_UNBIASED_RAY_MARCHING_H
 
 #define TL_unbiased_ray_marching_POINTS TL_POINTS_OWN
-#define TL_unbiased_ray_marching_DECISIONS(sampling) 1
+#define TL_unbiased_ray_marching_DECISIONS(sampling) TL_DECISIONS_FIRST_BLOCK
 #define TL_URM_MAX_ORDER 24
 
 typedef struct {

@@ -9,7 +9,7 @@
 #define TL_ESTIMATOR_WEIGHTED_DELTA_H
 
 #define TL_weighted_delta_POINTS TL_POINTS_PROCESS
-#define TL_weighted_delta_DECISIONS(sampling) 1
+#define TL_weighted_delta_DECISIONS(sampling) TL_DECISIONS_EVERY_POINT
 
 typedef struct {
     tl_real mubar, mu_c, step_scale;
