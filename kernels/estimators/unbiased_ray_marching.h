@@ -49,14 +49,18 @@ TL_FUNC void tl_unbiased_ray_marching_start(tl_unbiased_ray_marching_state *s, t
     s->sum = lanes ? (tl_real)0 : s->sum;
 }
 
-/* K from one uniform: the number of k >= 1 with u <= P(K >= k). */
+/* K from one uniform: the number of k >= 1 with u <= P(K >= k). P(K >= k) falls with k, so
+ * the count stops at the first k that no lane reaches. */
 TL_FUNC tl_vuint tl_urm_order(tl_vreal u, tl_real stop_at_zero)
 {
     tl_real survive = (tl_real)1 - stop_at_zero;
     tl_vuint order = TL_ONES(TL_IMASK(TL_MASK(u <= survive))) * 2u; /* orders 1 and 2 */
     for (tl_u32 k = 3; k <= TL_URM_MAX_ORDER; k++) {
         survive *= (tl_real)2 / (tl_real)k;
-        order += TL_ONES(TL_IMASK(TL_MASK(u <= survive)));
+        tl_vimask reached = TL_IMASK(TL_MASK(u <= survive));
+        if (!TL_ANY(reached))
+            break;
+        order += TL_ONES(reached);
     }
     return order;
 }
@@ -84,14 +88,13 @@ TL_FUNC tl_vmask tl_unbiased_ray_marching_collide(tl_unbiased_ray_marching_state
     s->point = at_words ? s->point + 1u : s->point;
     tl_vimask done = at_words & TL_MASK(s->point == p->comb_size);
     if (TL_ANY(done)) {
-        tl_u32 is_done[TL_LANES], comb[TL_LANES];
-        tl_real sum[TL_LANES];
-        TL_VSTORE(TL_ONES(done), is_done);
-        TL_VSTORE(s->comb, comb);
-        TL_VSTORE(s->sum, sum);
-        for (int l = 0; l < TL_LANES; l++)
-            if (is_done[l])
-                s->depth[comb[l]][l] = sum[l] * p->point_scale;
+        /* X_i into row i of the lanes whose comb i is done: a vector select per row up to
+         * the last such comb, where a loop over the lanes' rows would be scalar. */
+        tl_vreal depth = s->sum * p->point_scale;
+        for (tl_u32 row = 0; TL_ANY(done & TL_MASK(s->comb >= row)); row++) {
+            tl_vmask here = TL_RMASK(done & TL_MASK(s->comb == row));
+            TL_VSTORE(here ? depth : TL_VLOAD(s->depth[row]), s->depth[row]);
+        }
         s->sum = TL_RMASK(done) ? (tl_real)0 : s->sum;
         s->point = done ? 0u : s->point;
         s->comb = done ? s->comb + 1u : s->comb;
@@ -131,6 +134,42 @@ TL_FUNC tl_real tl_urm_estimate(const tl_real *depth, int stride, tl_u32 order,
     return total / (tl_real)(order + 1);
 }
 
+#if TL_LANES > 1
+/* tl_urm_estimate for order + 1 <= TL_LANES, with pivot i on vector lane i: every pivot takes
+ * the same steps (its n-th difference is with comb n, or n + 1 past its own), so one vector
+ * step does the work of order + 1 scalar ones, O(K^2) vector steps in place of O(K^3)
+ * scalar ones. Each lane's arithmetic is the scalar one's, operation for operation, and the
+ * exponentials stay scalar (PoCL's vector exp differs in the last bit): the same bits. */
+TL_FUNC tl_real tl_urm_estimate_pivots(const tl_real *depth, int stride, tl_u32 order,
+                                       const tl_unbiased_ray_marching_params *p)
+{
+    tl_real x[TL_LANES], series[TL_LANES], coefficient = (tl_real)1, total = (tl_real)0;
+    for (tl_u32 i = 0; i < TL_LANES; i++)
+        x[i] = i <= order ? depth[i * stride] : (tl_real)0;
+    tl_vreal pivot = TL_VLOAD(x), mean[TL_LANES];
+    mean[0] = (tl_real)1;
+    for (tl_u32 k = 1; k <= order; k++)
+        mean[k] = (tl_real)0;
+    for (tl_u32 n = 0; n < order; n++) {
+        tl_vmask past_own = TL_RMASK(TL_MASK(TL_LANE_INDEX <= n)); /* pivots i <= n */
+        tl_vreal y = pivot - (past_own ? (tl_vreal)x[n + 1] : (tl_vreal)x[n]);
+        for (tl_u32 k = n + 1; k >= 1; k--)
+            mean[k] += (tl_real)k / (tl_real)(n + 1) * (mean[k - 1] * y - mean[k]);
+    }
+    tl_vreal sum = (tl_real)0;
+    for (tl_u32 k = 0; k <= order; k++) {
+        coefficient = k == 0   ? (tl_real)1
+                      : k == 1 ? p->first_coefficient
+                               : coefficient * (tl_real)0.5;
+        sum += mean[k] * coefficient;
+    }
+    TL_VSTORE(sum, series);
+    for (tl_u32 i = 0; i <= order; i++)
+        total += TL_EXP(-x[i]) * series[i];
+    return total / (tl_real)(order + 1);
+}
+#endif
+
 TL_FUNC tl_vreal tl_unbiased_ray_marching_finish(const tl_unbiased_ray_marching_state *s,
                                                  tl_vmask lanes,
                                                  const tl_unbiased_ray_marching_params *p)
@@ -139,8 +178,19 @@ TL_FUNC tl_vreal tl_unbiased_ray_marching_finish(const tl_unbiased_ray_marching_
     tl_real out[TL_LANES];
     TL_VSTORE(TL_ONES(TL_IMASK(lanes)), wanted);
     TL_VSTORE(s->order, order);
-    for (int l = 0; l < TL_LANES; l++)
-        out[l] = wanted[l] ? tl_urm_estimate(&s->depth[0][l], TL_LANES, order[l], p) : (tl_real)0;
+    for (int l = 0; l < TL_LANES; l++) {
+        const tl_real *depth = &s->depth[0][l];
+        out[l] = (tl_real)0;
+        if (!wanted[l])
+            continue;
+#if TL_LANES > 1
+        if (order[l] < TL_LANES) {
+            out[l] = tl_urm_estimate_pivots(depth, TL_LANES, order[l], p);
+            continue;
+        }
+#endif
+        out[l] = tl_urm_estimate(depth, TL_LANES, order[l], p);
+    }
     return TL_VLOAD(out);
 }
 
