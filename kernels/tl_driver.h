@@ -81,8 +81,7 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
     while (TL_ANY(active)) {
         tl_vreal u[4], decision[4];
         tl_uniforms(u, config->index, low + offset, high, block, seed, stream | TL_PURPOSE_POINTS);
-        if (decides == TL_DECISIONS_EVERY_POINT ||
-            (decides == TL_DECISIONS_FIRST_BLOCK && TL_ANY(TL_IMASK(going) & TL_MASK(block == 0u))))
+        if (tl_draws_decisions(decides, going, block))
             tl_uniforms(decision, config->index, low + offset, high, block, seed,
                         stream | TL_PURPOSE_DECISIONS);
         else

@@ -17,6 +17,15 @@
 #define TL_DECISIONS_EVERY_POINT 1
 #define TL_DECISIONS_FIRST_BLOCK 2 /* only the points of a sample's first block */
 
+/* Whether the driver draws this iteration's decisions: `going` the lanes that look up
+ * points, at `block` of their samples. */
+TL_FUNC int tl_draws_decisions(int decides, tl_vmask going, tl_vuint block)
+{
+    if (decides == TL_DECISIONS_FIRST_BLOCK)
+        return TL_ANY(TL_IMASK(going) & TL_MASK(block == 0u));
+    return decides == TL_DECISIONS_EVERY_POINT;
+}
+
 #include "tl_estimator_files.h"
 
 #endif
