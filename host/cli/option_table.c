@@ -106,8 +106,8 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_ADVISE), NULL},
     {OPT_SIZE, "--size", 0, "WxH",
      "configurations per plane (default 256x256; one-parameter estimators Wx1 with W\n"
-     "the axis' whole numbers or 256); advise --volume without --ray: the view's image,\n"
-     "one ray per pixel (default 16x16)",
+     "the axis' whole numbers or 256); --volume without --ray: the view's image, one\n"
+     "ray per pixel (default render 64x64, sweep 32x32, advise 16x16)",
      RUNS | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_SAMPLES, "--samples", 0, "N",
      "samples per configuration, 2 to 2^48 (default 4096; figure 2048, bench 1024)",
