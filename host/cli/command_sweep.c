@@ -29,6 +29,7 @@ struct sweep_case {
     double samples;
     double error, error_ref, error_z; /* summed over the rays; z from the closed forms */
     double lookups, lookups_ref;      /* per ray and sample */
+    double lookups_z;                 /* their difference in standard errors */
     double seconds;                   /* the kernel's, for the whole image */
     int best;                         /* the least error x lookups of its estimator */
 };
@@ -67,10 +68,7 @@ static int parse_controls(char *text, const char *out[MAX_LIST])
 
 static int has_control(const struct estimator *e)
 {
-    for (int i = 0; i < e->param_count; i++)
-        if (strcmp(e->params[i].name, "mu_c") == 0)
-            return 1;
-    return 0;
+    return estimator_param_index(e, "mu_c") >= 0;
 }
 
 static void measure(struct sweep_case *k, const struct parsed_args *args,
@@ -89,6 +87,7 @@ static void measure(struct sweep_case *k, const struct parsed_args *args,
     struct image_measurement m;
     image_measure(&m, &a, &defaults, target, 1);
     double n = (double)m.request.run.samples, error_var = 0.0, lookups = 0.0, samples = 0.0;
+    double cost_var = 0.0;
     k->rays = m.setup.count;
     k->error = k->error_ref = k->lookups_ref = 0.0;
     for (int i = 0; i < m.setup.count; i++) {
@@ -100,12 +99,18 @@ static void measure(struct sweep_case *k, const struct parsed_args *args,
         k->error_ref += e_ref;
         error_var += e_var;
         k->lookups_ref += c->reference.cost / m.setup.count;
+        cost_var += c->reference.cost_variance;
         lookups += (double)m.stats[i].lookups;
         samples += (double)(m.stats[i].count + m.stats[i].nonfinite + m.stats[i].truncated);
     }
     k->samples = samples;
     k->lookups = lookups / samples;
     k->error_z = (k->error - k->error_ref) / sqrt(error_var);
+    /* The lookups per ray are the mean of the rays' means of N samples each. */
+    double lookups_sd = sqrt(cost_var / n) / m.setup.count;
+    k->lookups_z = lookups_sd > 0.0               ? (k->lookups - k->lookups_ref) / lookups_sd
+                   : k->lookups == k->lookups_ref ? 0.0
+                                                  : INFINITY;
     k->seconds = m.timing.seconds;
     image_measurement_free(&m);
 }
@@ -123,7 +128,7 @@ static void mark_best(struct sweep_case *cases, int count)
 
 static const char *const CSV_HEADER =
     "estimator,majorant_grid,control,rays,empty_rays,samples,error,ref_error,error_z,lookups,"
-    "ref_lookups,seconds,error_x_lookups,error_x_seconds,best\n";
+    "ref_lookups,lookups_z,seconds,error_x_lookups,error_x_seconds,best\n";
 
 /* error x seconds: the image's error times the kernel's seconds per sample of every ray. */
 static double error_seconds(const struct sweep_case *k)
@@ -136,9 +141,10 @@ static void write_csv(FILE *f, const struct sweep_case *cases, int count)
     fputs(CSV_HEADER, f);
     for (int i = 0; i < count; i++) {
         const struct sweep_case *k = &cases[i];
-        fprintf(f, "%s,%d,%s,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
+        fprintf(f,
+                "%s,%d,%s,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
                 k->estimator->name, k->cells, k->control, k->rays, k->empty, k->samples, k->error,
-                k->error_ref, k->error_z, k->lookups, k->lookups_ref, k->seconds,
+                k->error_ref, k->error_z, k->lookups, k->lookups_ref, k->lookups_z, k->seconds,
                 k->error * k->lookups, error_seconds(k), k->best);
     }
 }

@@ -27,10 +27,12 @@ void run_config_params(const struct run_definition *run, int ix, int iy,
     memcpy(params, run->fixed, sizeof run->fixed);
     if (run->rays) { /* an image: the pixels are rays, not parameters */
         const struct profile *ray = &run->rays[iy * run->plane.width + ix];
-        if (ray->segment_count) /* each ray's own majorant and control depths */
-            for (int i = 0; i < e->param_count; i++)
-                if (i == 0 || strcmp(e->params[i].name, "mu_c") == 0)
-                    params[i] = i == 0 ? segment_rate_depth(ray) : segment_control_depth(ray);
+        if (ray->segment_count) { /* each ray's own majorant and control depths */
+            int control = estimator_param_index(e, "mu_c");
+            params[0] = segment_rate_depth(ray); /* the process's rate (core/estimator.h) */
+            if (control >= 0)
+                params[control] = segment_control_depth(ray);
+        }
         return;
     }
     params[e->x_param] = plane_x(&run->plane, ix);
