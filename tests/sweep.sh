@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tracklab sweep: the table of estimators x majorant grids x controls on a volume's image.
-# Each row's image error against the closed forms' within 5 of its predicted sd (error_z),
+# Each row's image error and lookups against the closed forms' within 5 of their predicted
+# sd (error_z, lookups_z),
 # one best row per estimator, the Markdown table, and bad input.
 #   sweep.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
@@ -18,7 +19,7 @@ for r in rows:
     z = float(r["error_z"])
     assert math.isfinite(z) and abs(z) < 5, (r["estimator"], r["majorant_grid"], z)
     assert int(r["rays"]) == 64 and 0 < int(r["empty_rays"]) < 64, r
-    assert abs(float(r["lookups"]) - float(r["ref_lookups"])) < 0.05 * float(r["ref_lookups"]), r
+    assert abs(float(r["lookups_z"])) < 5, (r["estimator"], r["majorant_grid"], r["lookups_z"])
 for name in ("rrt", "delta", "ray-marching"):
     assert sum(int(r["best"]) for r in rows if r["estimator"] == name) == 1, name
 ' sweep.csv && [ "$(grep -c '^| rrt |' sweep.md)" -eq 4 ]; then

@@ -72,6 +72,7 @@ done
 for bad in "--majorant-grid 1000|give 1 to 65 cells per axis" \
     "--majorant-grid 4 --estimator jackknife|jackknife does not run on majorant segments" \
     "--majorant-grid 4 --estimator delta --majorant-scale 0.5|needs majorants that bound mu" \
+    "--control mean --estimator delta|delta takes no control (mu_c): drop --control" \
     "--majorant-grid 0|--majorant-grid" \
     "--majorant-scale 0|--majorant-scale 0 must lie in (0, 1e6]" \
     "--control max|--control" \

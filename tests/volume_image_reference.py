@@ -250,7 +250,8 @@ def check_segments(path, label, grid, view, scale, estimator, cells, control, wo
     out = os.path.join(work, "segments.csv")
     got = run(TRACKLAB, "render", "-q", "--estimator", estimator, "--volume", path, "--view",
               view, "--density-scale", repr(scale), "--size", f"{SIZE}x{SIZE}", "--samples",
-              str(SAMPLES), "--majorant-grid", str(cells), "--control", control, "--csv", out)
+              str(SAMPLES), "--majorant-grid", str(cells),
+              *(["--control", control] if control else []), "--csv", out)
     check(got.returncode == 0, f"{label} {estimator} grid {cells}: {got.stderr}")
     if got.returncode != 0:
         return
@@ -296,7 +297,7 @@ with tempfile.TemporaryDirectory() as work:
     # exact means, the cells the ray crosses) and the closed forms summed over them.
     cloud = vdb.read(volumes[1][1], "density")
     for estimator, view, cells, control in (("rrt", "+z", 16, "mean"), ("rrt", "-x", 8, "none"),
-                                             ("delta", "+y", 16, "none")):
+                                             ("delta", "+y", 16, None)):
         check_segments(volumes[1][1], f"cloud {view}", cloud, view, 3.0, estimator, cells,
                        control, work)
 

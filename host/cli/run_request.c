@@ -317,10 +317,10 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
     if (args->value[OPT_SIZE])
         parse_size("--size", args->value[OPT_SIZE], &width, &height);
     const struct estimator *e = run->estimator;
-    int controls = 0;
-    for (int i = 0; i < e->param_count; i++)
-        controls |= strcmp(e->params[i].name, "mu_c") == 0;
-    volume_request_image_medium(args, width, height, controls, &r->image);
+    int takes_control = estimator_param_index(e, "mu_c") >= 0;
+    if (args->value[OPT_CONTROL] && !takes_control)
+        tl_usage_error("%s takes no control (mu_c): drop --control", e->name);
+    volume_request_image_medium(args, width, height, takes_control, &r->image);
     const struct image_medium *m = &r->image;
     if (m->majorant_cells > 1 && !e->segments)
         tl_usage_error("%s does not run on majorant segments (--majorant-grid %d): give "
