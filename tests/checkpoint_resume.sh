@@ -7,9 +7,9 @@
 # whole. Every render's status is checked and no row set compared is empty.
 . "$(dirname "$0")/lib.sh"
 run=(render --quiet --profile bump --transmittance 0.05 --size 16x16 --seed 4)
-# About 3 s here: long enough that the run is still going when its first checkpoint is seen
-# and the signal sent (400000 samples, 1.4 s, sometimes finished first on a quiet machine).
-samples=800000
+# About 1.4 s here: the run is still going when its first checkpoint (after 0.1 s of
+# rendering) is seen, polled every 0.1 s, and the signal sent.
+samples=400000
 long=("${run[@]}" --samples $samples --snapshots pow2) # 10 snapshots, most taken after a resume
 
 # same_rows A B: both CSVs have data rows (more than the header), and the same ones.
@@ -19,11 +19,11 @@ same_rows() {
 
 "$TRACKLAB" "${long[@]}" --csv "$WORK/whole.csv" || fail "the uninterrupted run"
 
-# stop_midway SIGNAL CHECKPOINT: starts the long run with checkpoints every 0.3 s and sends
+# stop_midway SIGNAL CHECKPOINT: starts the long run with checkpoints every 0.1 s and sends
 # SIGNAL as soon as the first is there; the run must die of it.
 stop_midway() {
     local signal=$1 checkpoint=$2
-    "$TRACKLAB" "${long[@]}" --checkpoint "$checkpoint" --checkpoint-every 0.3 \
+    "$TRACKLAB" "${long[@]}" --checkpoint "$checkpoint" --checkpoint-every 0.1 \
         --csv "$WORK/never.csv" 2>/dev/null &
     local pid=$! waited=0
     until [ -s "$checkpoint" ] || [ $waited -ge 300 ]; do

@@ -16,9 +16,10 @@ if [ -z "$SOURCE" ] || [ ! -f "$SOURCE/kernels/estimators/list.h" ]; then
     exit 1
 fi
 
-# The copy: the source tree without build outputs and environments.
+# The copy: the source tree without build outputs (build, build-sanitize, build-fuzz, ...)
+# and environments.
 mkdir src
-tar -C "$SOURCE" --exclude=./build --exclude=./.venv --exclude=./.git --exclude=./out \
+tar -C "$SOURCE" --exclude='./build*' --exclude=./.venv --exclude=./.git --exclude=./out \
     -cf - . | tar -C src -xf -
 for toy in toy_biased toy_unbiased; do
     upper=$(echo "$toy" | tr a-z A-Z)
@@ -31,8 +32,9 @@ sed -i 's/\.unbiased = 0,/.unbiased = 1,/' src/kernels/estimators/toy_unbiased.h
 printf 'TL_ESTIMATOR(101, toy_biased)\nTL_ESTIMATOR(102, toy_unbiased)\n' \
     >>src/kernels/estimators/list.h
 
-if cmake -S src -B src/build -DCMAKE_BUILD_TYPE=Release ${PYTHON:+-DTRACKLAB_PYTHON="$PYTHON"} \
-    >build.log 2>&1 && cmake --build src/build --parallel 2 --target tracklab >>build.log 2>&1; then
+# Unoptimised (the property is what is built, not its speed): half the compile time.
+if cmake -S src -B src/build -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG=-O0 \
+    -DCMAKE_CXX_FLAGS_DEBUG=-O0 ${PYTHON:+-DTRACKLAB_PYTHON="$PYTHON"} >build.log 2>&1 && cmake --build src/build --parallel 2 --target tracklab >>build.log 2>&1; then
     pass
 else
     fail "building the copy with the toys failed: $(tail -n 20 build.log)"

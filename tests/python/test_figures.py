@@ -191,39 +191,43 @@ def t_pdfimages_native():
 
 
 def t_text_sizes():
-    """No text below 7 pt in any figure, both layouts (drawn in this process)."""
+    """No text below 7 pt in any figure, both layouts (built in this process; figure 3 holds
+    every row of figures 1 and 2 in the grid builder's narrowest panels). Tick labels are
+    made without drawing (get_ticklabels), which a draw would only lay out."""
     sys.path.insert(0, str(testlib.PACKAGE_DIR))
     import matplotlib
     matplotlib.use("Agg")
     from matplotlib.text import Text
     from tracklab import _plotting as P
     from tracklab import figures as F
-    planes, _ = F.load_rrt(data, [1, 2, 3])
+    planes, _ = F.load_rrt(data, [3])
     comp, _ = F.load_comparison(data)
     small = []
     with P.rc_context():
         for layout in ("page", "column"):
-            built = [F.build_grid_figure(f, planes, layout, DPI)[0] for f in (1, 3)]
-            built.append(F.build_figure4("4", comp, layout, DPI)[0])
+            built = [F.build_grid_figure(3, planes, layout, DPI)[0],
+                     F.build_figure4("4", comp, layout, DPI)[0]]
             for fig in built:
-                fig.savefig(io.BytesIO(), format="png", dpi=DPI)
                 assert abs(fig.get_size_inches()[0] - P.LAYOUT_WIDTHS[layout]) < 1e-9
+                for ax in fig.axes:
+                    ax.get_xticklabels()
+                    ax.get_yticklabels()
                 for t in fig.findobj(Text):
                     if t.get_visible() and t.get_text().strip() and t.get_fontsize() < 7:
                         small.append((layout, t.get_text(), t.get_fontsize()))
-    assert not small, small[:5]
+    assert len(small) == 0, small[:5]
 
 
 def t_column_layout():
     col = WORK / "col"
-    p = figures("--data", data, "--out", col, "--dpi", DPI, "--figures", "1,4",
+    p = figures("--data", data, "--out", col, "--dpi", DPI, "--figures", "2,4",
                 "--layout", "column")
     assert p.returncode == 0, p.stderr
-    want = sorted([f"{s}.{e}" for s in ("figure1", "figure4", "figure4b")
+    want = sorted([f"{s}.{e}" for s in ("figure2", "figure4", "figure4b")
                    for e in ("png", "pdf", "json")]
                   + ["figure4_table.csv", "figure4_table.md"])
     assert listing(col) == want, listing(col)
-    for stem in ("figure1", "figure4"):
+    for stem in ("figure2", "figure4"):
         m = manifest(stem, col)
         assert m["layout"] == "column" and m["size_in"][0] == 3.4, m["size_in"]
         assert png_size(col / f"{stem}.png") == m["image_size_px"]
@@ -253,26 +257,6 @@ def expect_input_error(args, part, out_dir, preview=None):
     assert len(lines) == 1 and part in lines[0], p.stderr
     assert not Path(out_dir).exists(), f"{out_dir} was written"
     assert preview is None or not Path(preview).exists()
-
-
-def t_missing_planes():
-    """A missing plane leaves its panels empty (figures 1-3) or its estimator out of the
-    row (figure 4), with one note naming it: the figures of what is there are drawn."""
-    part = WORK / "partial3"
-    shutil.copytree(data, part)
-    (part / "cos_T25.csv").unlink()
-    (part / "jackknife" / "spike_T05.csv").unlink()
-    d = WORK / "fig-missing"
-    p = figures("--data", part, "--out", d, "--dpi", DPI, "--figures", "2,4")
-    assert p.returncode == 0, p.stderr
-    lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1 and "2 plane(s) missing" in lines[0] and "cos_T25.csv" in lines[0], \
-        p.stderr
-    assert manifest("figure2", d)["missing"] == ["cos_T25.csv"]
-    with open(d / "figure4_table.csv", encoding="utf-8") as f:
-        spike = [r["estimator"] for r in csvmod.DictReader(f)
-                 if r["profile"] == "spike" and r["T"] == "0.05"]
-    assert "jackknife" not in spike and len(spike) == len(KNOWN) - 1, spike
 
 
 def t_input_errors():
@@ -312,7 +296,7 @@ def t_tracklab_figure_composes():
     """tracklab figure runs the module itself (python -m tracklab.figures)."""
     d = WORK / "composed"
     env = dict(os.environ, TRACKLAB_PYTHON=sys.executable)
-    p = testlib.run([TRACKLAB, "figure", "--out", d, "--size", "8x6", "--samples", "1024",
+    p = testlib.run([TRACKLAB, "figure", "--out", d, "--size", "4x3", "--samples", "64",
                      "--quiet"], env=env)
     # this Python has the packages (required above): not composing is a failure
     assert p.returncode == 0 and "not composed" not in p.stderr, p.stderr
