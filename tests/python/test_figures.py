@@ -218,32 +218,23 @@ def t_text_sizes():
     assert len(small) == 0, small[:5]
 
 
-def t_column_layout():
-    col = WORK / "col"
-    p = figures("--data", data, "--out", col, "--dpi", DPI, "--figures", "2,4",
-                "--layout", "column")
-    assert p.returncode == 0, p.stderr
-    want = sorted([f"{s}.{e}" for s in ("figure2", "figure4", "figure4b")
-                   for e in ("png", "pdf", "json")]
-                  + ["figure4_table.csv", "figure4_table.md"])
-    assert listing(col) == want, listing(col)
-    for stem in ("figure2", "figure4"):
-        m = manifest(stem, col)
-        assert m["layout"] == "column" and m["size_in"][0] == 3.4, m["size_in"]
-        assert png_size(col / f"{stem}.png") == m["image_size_px"]
-
-
-def t_figures_subset():
+def t_subsets_and_column_layout():
+    """--figures subsets, one of them in the column layout (figure 4's column width is
+    t_text_sizes'), from planes without estimator subdirectories."""
     part = WORK / "partial"
     part.mkdir()
     for f in data.glob("*.csv"):
         shutil.copy(f, part)
-    (part / "bump_T05.csv").unlink()
-    d = WORK / "fig2"
-    p = figures("--data", part, "--out", d, "--dpi", DPI, "--figures", "2")
-    assert p.returncode == 0, p.stderr
-    assert listing(d) == ["figure2.json", "figure2.pdf", "figure2.png"], listing(d)
-    d = WORK / "fig123"  # no estimator subdirectories: figures 1-3 by default
+    (part / "bump_T05.csv").unlink()  # not in figure 2
+    col = WORK / "col"
+    p = figures("--data", part, "--out", col, "--dpi", DPI, "--figures", "2",
+                "--layout", "column")
+    assert p.returncode == 0 and not p.stderr, p.stderr
+    assert listing(col) == ["figure2.json", "figure2.pdf", "figure2.png"], listing(col)
+    m = manifest("figure2", col)
+    assert m["layout"] == "column" and m["size_in"][0] == 3.4, m["size_in"]
+    assert png_size(col / "figure2.png") == m["image_size_px"]
+    d = WORK / "fig1"
     shutil.copy(data / "bump_T05.csv", part)
     p = figures("--data", part, "--out", d, "--dpi", DPI, "--figures", "1")
     assert p.returncode == 0 and listing(d) == ["figure1.json", "figure1.pdf",
