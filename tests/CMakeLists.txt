@@ -125,6 +125,8 @@ tracklab_script_test(figure_script figure_script.sh ${TRACKLAB_PYTHON})
 set_tests_properties(figure_script PROPERTIES SKIP_RETURN_CODE 77)
 tracklab_script_test(figure_compose figure_compose.sh ${TRACKLAB_PYTHON})
 set_tests_properties(figure_compose PROPERTIES SKIP_RETURN_CODE 77)
+tracklab_script_test(figure_volume figure_volume.sh ${TRACKLAB_PYTHON})
+set_tests_properties(figure_volume PROPERTIES SKIP_RETURN_CODE 77)
 tracklab_script_test(figure_toy_estimator figure_toy_estimator.sh ${TRACKLAB_PYTHON}
                      ${CMAKE_SOURCE_DIR})
 set_tests_properties(figure_toy_estimator PROPERTIES SKIP_RETURN_CODE 77)
