@@ -92,10 +92,10 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
             tl_vreal x;
 #if TL_E_HAS_PROCESS && TL_E_HAS_OWN
             tl_vmask inside =
-                going & (uses_process ? tl_process_next(&process, u[j], &x)
+                going & (uses_process ? tl_process_next(&process, going, u[j], &x)
                                       : TL_E(next)(&state, going, u[j], decision[j], &x, &params));
 #elif TL_E_HAS_PROCESS
-            tl_vmask inside = going & tl_process_next(&process, u[j], &x);
+            tl_vmask inside = going & tl_process_next(&process, going, u[j], &x);
 #else
             tl_vmask inside = going & TL_E(next)(&state, going, u[j], decision[j], &x, &params);
 #endif

@@ -85,12 +85,20 @@ TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
             profile->segment_rate[i] * (profile->segment_z[i + 1u] - profile->segment_z[i]);
 }
 
+/* A test counts the iterations of the segment walk through this (tests/test_segment_steps.c);
+ * the kernels leave it empty. */
+#ifndef TL_SEGMENT_STEP
+#define TL_SEGMENT_STEP()
+#endif
+
 /* From point x in segment s, the point a majorant optical depth of `depth` further, and its
  * segment; past the last segment, 2 (outside) and segment_count. Segments of majorant 0
- * are crossed at no depth. */
+ * are crossed at no depth. Each iteration either places the point or crosses a segment:
+ * the walk's time per sample, which the host predicts (core/segments.h). */
 TL_FUNC tl_real tl_segment_advance(const tl_profile *p, tl_real x, tl_u32 *s, tl_real depth)
 {
     while (*s < p->segment_count) {
+        TL_SEGMENT_STEP();
         tl_real end = p->segment_z[*s + 1u], room = (end - x) * p->segment_rate[*s];
         if (depth < room)
             return TL_FMIN(x + depth / p->segment_rate[*s], end);
@@ -101,16 +109,21 @@ TL_FUNC tl_real tl_segment_advance(const tl_profile *p, tl_real x, tl_u32 *s, tl
     return (tl_real)2;
 }
 
-/* The next point of every lane, with segments: tracking steps on from the last point,
- * Poisson points fall uniformly in the majorant's optical depth. */
-TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vreal u)
+/* The next point of every lane in `live`, with segments: tracking steps on from the last
+ * point, Poisson points fall uniformly in the majorant's optical depth. The other lanes
+ * keep their point and walk nothing: their sample has ended (a delta walk absorbed, a
+ * Poisson count used up) and the rest of the block's draws are not theirs to walk. */
+TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
 {
     tl_real at[TL_LANES], draw[TL_LANES];
-    tl_u32 segment[TL_LANES];
+    tl_u32 segment[TL_LANES], walks[TL_LANES];
     TL_VSTORE(p->x, at);
     TL_VSTORE(u, draw);
     TL_VSTORE(p->segment, segment);
+    TL_VSTORE(TL_ONES(TL_IMASK(live)), walks);
     for (int i = 0; i < TL_LANES; i++) {
+        if (!walks[i])
+            continue;
         if (p->sampling == TL_SAMPLING_POISSON) {
             segment[i] = 0u;
             at[i] =
@@ -156,15 +169,18 @@ TL_FUNC void tl_process_start(tl_process *p, tl_vmask lanes, const TL_GLOBAL tl_
     }
 }
 
-/* The next collision from the uniform u: its position in *x, and the lanes where it lies
- * inside the segment (the others' samples have no more collisions). A NaN position never
- * counts as inside, so no loop can run on NaN. */
-TL_FUNC tl_vmask tl_process_next(tl_process *p, tl_vreal u, tl_vreal *x)
+/* The next collision from the uniform u on the lanes in `live` (those whose sample goes
+ * on): its position in *x, and the lanes where it lies inside the segment (the others'
+ * samples have no more collisions). A NaN position never counts as inside, so no loop can
+ * run on NaN. */
+TL_FUNC tl_vmask tl_process_next(tl_process *p, tl_vmask live, tl_vreal u, tl_vreal *x)
 {
     if (p->profile->segment_count) {
         tl_vimask more = TL_MASK(p->remaining > 0u);
         p->remaining -= TL_ONES(more);
-        tl_vreal next = tl_segment_points(p, u);
+        /* A Poisson lane with no point left walks nothing either. */
+        tl_vmask walking = p->sampling == TL_SAMPLING_POISSON ? live & TL_RMASK(more) : live;
+        tl_vreal next = tl_segment_points(p, walking, u);
         p->x = p->sampling == TL_SAMPLING_POISSON ? p->x : next;
         *x = next;
         return p->sampling == TL_SAMPLING_POISSON ? TL_RMASK(more) : TL_MASK(next < (tl_real)1);
