@@ -1,6 +1,7 @@
 /* The registry: every estimator file's host part, in the order of kernels/estimators/list.h. */
 #define TL_HOST_ONLY
 #include "core/estimator.h"
+#include "core/segments.h"
 
 #include "../kernels/tl_estimators.h"
 
@@ -44,6 +45,25 @@ double estimator_cost_variance(const struct estimator *e, const struct estimator
 {
     return e->cost_variance ? e->cost_variance(ctx, params, sampling)
                             : e->expected_points(ctx, params, sampling);
+}
+
+double estimator_segment_steps(const struct estimator *e, const struct estimator_context *ctx,
+                               const double *params, unsigned sampling)
+{
+    if (!ctx->profile->segment_count || !e->segment_steps)
+        return 0.0;
+    return e->segment_steps(ctx, params, sampling);
+}
+
+void estimator_segment_params(const struct estimator *e, const struct profile *ray,
+                              double params[ESTIMATOR_MAX_PARAMS])
+{
+    if (!ray->segment_count)
+        return;
+    int control = estimator_param_index(e, "mu_c");
+    params[0] = segment_rate_depth(ray); /* the process's rate (core/estimator.h) */
+    if (control >= 0)
+        params[control] = segment_control_depth(ray);
 }
 
 static int registry_index(const struct estimator *e)

@@ -103,6 +103,11 @@ struct estimator {
                               unsigned sampling);
     double (*log_weight_bound)(const struct estimator_context *ctx, const double *params,
                                double points_quantile);
+    /* On a profile with majorant segments (estimators with .segments): the expected
+     * iterations per sample of the kernel's walk through them (core/segments.h), which the
+     * cost model charges per segment; NULL for none. */
+    double (*segment_steps)(const struct estimator_context *ctx, const double *params,
+                            unsigned sampling);
     /* The variance of a sample's lookup count, or an upper bound on it (NULL: that of a
      * Poisson count, the expected count), for the benchmark's check of the lookups. */
     double (*cost_variance)(const struct estimator_context *ctx, const double *params,
@@ -143,6 +148,14 @@ const char *estimator_names(void);
 /* The estimator's cost_variance, that of a Poisson count where it has none. */
 double estimator_cost_variance(const struct estimator *e, const struct estimator_context *ctx,
                                const double *params, unsigned sampling);
+/* The estimator's segment_steps on a profile with segments, else 0 (the kernel walks none). */
+double estimator_segment_steps(const struct estimator *e, const struct estimator_context *ctx,
+                               const double *params, unsigned sampling);
+/* On a ray with majorant segments, params[] as the run gives them: the process's rate
+ * (parameter 0) and the control (mu_c, where the estimator has one) are the segments'
+ * optical depths, sum_i rate_i |i| and sum_i control_i |i|. Unchanged without segments. */
+void estimator_segment_params(const struct estimator *e, const struct profile *ray,
+                              double params[ESTIMATOR_MAX_PARAMS]);
 /* The name of a sampling for this estimator ("tracking", "poisson", or its own). */
 const char *estimator_sampling_name(const struct estimator *e, unsigned sampling);
 /* The index of the parameter called name, or -1. */

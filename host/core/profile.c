@@ -2,6 +2,7 @@
 #include "core/profile.h"
 
 #include "core/fail.h"
+#include "core/segments.h"
 #include "core/text.h"
 
 #include <errno.h>
@@ -124,6 +125,8 @@ void profile_set_scale(struct profile *p, double scale)
         p->central[j] = power * p->shape_central[j];
     p->mu_min = scale * p->shape_min;
     p->mu_max = scale * p->shape_max;
+    if (p->segment_count)
+        segments_measure(p);
 }
 
 void profile_scale_to_transmittance(struct profile *p, double transmittance)
@@ -429,15 +432,17 @@ void *profile_kernel_data(const struct profile *p, int double_precision, int *va
 void profile_set_segments(struct profile *p, int count, const double *z, const double *rate,
                           const double *control)
 {
-    p->segment_z = malloc((size_t)(3 * count + 1) * sizeof *p->segment_z);
+    p->segment_z = malloc((size_t)((3 + SEGMENT_STATS) * count + 1) * sizeof *p->segment_z);
     if (!p->segment_z)
         tl_runtime_error("out of memory for %d majorant segments", count);
     p->segment_rate = p->segment_z + count + 1;
     p->segment_control = p->segment_rate + count;
+    p->segment_stats = p->segment_control + count;
     memcpy(p->segment_z, z, (size_t)(count + 1) * sizeof *z);
     memcpy(p->segment_rate, rate, (size_t)count * sizeof *rate);
     memcpy(p->segment_control, control, (size_t)count * sizeof *control);
     p->segment_count = count;
+    segments_measure(p);
 }
 
 void profile_free(struct profile *p)
@@ -446,6 +451,7 @@ void profile_free(struct profile *p)
     free(p->knot_g);
     free(p->segment_z);
     p->knot_z = p->knot_g = p->segment_z = p->segment_rate = p->segment_control = NULL;
+    p->segment_stats = NULL;
     p->segment_count = 0;
     profile_grid_free(&p->grid);
 }

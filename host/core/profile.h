@@ -35,9 +35,12 @@ struct profile {
     /* Majorant segments (a majorant grid's cells along a volume ray; core/segments.h), or
      * none (segment_count 0): segment i is [segment_z[i], segment_z[i + 1]) with majorant
      * segment_rate[i] and control segment_control[i], in units of mu. Their boundaries are
-     * knots, so that no quadrature panel straddles one. */
+     * knots, so that no quadrature panel straddles one. segment_stats holds what the closed
+     * forms need of mu on each (SEGMENT_STATS values per segment, core/segments.h), measured
+     * once when the segments are set (and again at a new scale), so that the closed forms of
+     * any majorant and control on them are sums over the segments. */
     int segment_count;
-    double *segment_z, *segment_rate, *segment_control;
+    double *segment_z, *segment_rate, *segment_control, *segment_stats;
 };
 
 int profile_builtin_count(void);
@@ -72,7 +75,8 @@ void *profile_kernel_data(const struct profile *profile, int double_precision, i
 /* A built-in's shape g(z) as a formula ("z", "exp(-5 z)"), NULL for a table. */
 const char *profile_shape_formula(const struct profile *profile);
 
-/* Attaches segments (copied; boundaries from 0 to 1, each one a knot of the table). */
+/* Attaches segments (copied; boundaries from 0 to 1, each one a knot of the table) and
+ * measures mu on them. Their rates and controls may be changed in place afterwards. */
 void profile_set_segments(struct profile *profile, int count, const double *z, const double *rate,
                           const double *control);
 

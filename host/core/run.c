@@ -3,7 +3,6 @@
 #include "core/clock.h"
 #include "core/fail.h"
 #include "core/reference_math.h"
-#include "core/segments.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -26,13 +25,8 @@ void run_config_params(const struct run_definition *run, int ix, int iy,
     const struct estimator *e = run->estimator;
     memcpy(params, run->fixed, sizeof run->fixed);
     if (run->rays) { /* an image: the pixels are rays, not parameters */
-        const struct profile *ray = &run->rays[iy * run->plane.width + ix];
-        if (ray->segment_count) { /* each ray's own majorant and control depths */
-            int control = estimator_param_index(e, "mu_c");
-            params[0] = segment_rate_depth(ray); /* the process's rate (core/estimator.h) */
-            if (control >= 0)
-                params[control] = segment_control_depth(ray);
-        }
+        /* With segments, each ray's own majorant and control depths. */
+        estimator_segment_params(e, &run->rays[iy * run->plane.width + ix], params);
         return;
     }
     params[e->x_param] = plane_x(&run->plane, ix);

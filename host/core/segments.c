@@ -1,43 +1,115 @@
 #include "core/segments.h"
 
-#include "core/fail.h"
-
 #include <math.h>
-#include <stdlib.h>
 
+static double *stats_of(const struct profile *p, int i)
+{
+    return p->segment_stats + (long)SEGMENT_STATS * i;
+}
+
+static double segment_length(const struct profile *p, int i)
+{
+    return p->segment_z[i + 1] - p->segment_z[i];
+}
+
+/* The grid's nodes are in order and no panel straddles a boundary (boundaries are knots):
+ * node k lies in the segment the walk over the nodes has reached. */
+static int node_segment(const struct profile *p, double z, int s)
+{
+    while (s + 1 < p->segment_count && z >= p->segment_z[s + 1])
+        s++;
+    return s;
+}
+
+/* The mean of mu and the survival integral of each segment, then its central moments. */
+static void measure_moments(struct profile *p)
+{
+    const struct profile_grid *g = &p->grid;
+    for (int k = 0, s = 0; k < g->node_count; k++) {
+        s = node_segment(p, g->z[k], s);
+        double *st = stats_of(p, s);
+        st[SEGMENT_MEAN] += g->weight[k] * p->scale * g->g[k];
+        st[SEGMENT_SURVIVAL] += g->weight[k] * exp(-p->scale * g->running_g[k]);
+    }
+    double depth = 0.0;
+    for (int i = 0; i < p->segment_count; i++) {
+        double *st = stats_of(p, i), length = segment_length(p, i);
+        depth += st[SEGMENT_MEAN];
+        st[SEGMENT_END_T] = exp(-depth);
+        st[SEGMENT_MEAN] = length > 0.0 ? st[SEGMENT_MEAN] / length : 0.0;
+    }
+    for (int k = 0, s = 0; k < g->node_count; k++) {
+        s = node_segment(p, g->z[k], s);
+        double *st = stats_of(p, s), d = p->scale * g->g[k] - st[SEGMENT_MEAN];
+        double w = g->weight[k] * d * d;
+        st[SEGMENT_C2] += w;
+        st[SEGMENT_C3] += w * d;
+        st[SEGMENT_C4] += w * d * d;
+    }
+}
+
+static void widen(double *st, double mu)
+{
+    st[SEGMENT_LO] = fmin(st[SEGMENT_LO], mu);
+    st[SEGMENT_HI] = fmax(st[SEGMENT_HI], mu);
+}
+
+/* mu is linear between knots and the boundaries are knots: a segment's extremes are at the
+ * knots from its start to its end, a boundary knot belonging to both of its segments. */
+static void measure_range(struct profile *p)
+{
+    int m = p->segment_count;
+    for (int k = 0, s = 0; k < p->knot_count; k++) {
+        double z = p->knot_z[k], mu = p->scale * p->knot_g[k];
+        while (s + 1 < m && z > p->segment_z[s + 1])
+            s++;
+        if (z < p->segment_z[s] || z > p->segment_z[s + 1])
+            continue;
+        widen(stats_of(p, s), mu);
+        if (s + 1 < m && z == p->segment_z[s + 1])
+            widen(stats_of(p, s + 1), mu);
+    }
+}
+
+void segments_measure(struct profile *p)
+{
+    for (int i = 0; i < p->segment_count; i++) {
+        double *st = stats_of(p, i);
+        for (int j = 0; j < SEGMENT_STATS; j++)
+            st[j] = 0.0;
+        st[SEGMENT_LO] = INFINITY;
+        st[SEGMENT_HI] = -INFINITY;
+    }
+    measure_moments(p);
+    measure_range(p);
+}
+
+/* From the central moments C_j about the segment's mean m, with d = m - centre:
+ * sum_j binom(power, j) C_j d^(power - j), C_0 the length and C_1 = 0. */
 double segment_moment(const struct profile *p, int i, double centre, int power)
 {
-    double a = p->segment_z[i], b = p->segment_z[i + 1];
-    int count = profile_range_nodes(p, a, b, NULL, NULL, 0);
-    double *mu = malloc((size_t)(2 * count + 1) * sizeof *mu);
-    if (!mu)
-        tl_runtime_error("out of memory for the closed forms");
-    double *weight = mu + count, sum = 0.0;
-    profile_range_nodes(p, a, b, mu, weight, count);
-    for (int k = 0; k < count; k++)
-        sum += weight[k] * pow(mu[k] - centre, power);
-    free(mu);
+    static const double binomial[5][5] = {{1}, {1, 1}, {1, 2, 1}, {1, 3, 3, 1}, {1, 4, 6, 4, 1}};
+    const double *st = stats_of(p, i);
+    double central[5] = {segment_length(p, i), 0.0, st[SEGMENT_C2], st[SEGMENT_C3], st[SEGMENT_C4]};
+    double d = st[SEGMENT_MEAN] - centre, sum = 0.0, d_power = 1.0;
+    /* From the highest central moment down, so that d's powers come by multiplication (the
+     * advice evaluates this for every segment of every ray at each candidate). */
+    for (int j = power; j >= 0; j--, d_power *= d)
+        sum += binomial[power][j] * central[j] * d_power;
     return sum;
 }
 
 void segment_mu_range(const struct profile *p, int i, double *lo, double *hi)
 {
-    double a = p->segment_z[i], b = p->segment_z[i + 1];
-    *lo = INFINITY;
-    *hi = -INFINITY;
-    for (int k = 0; k < p->knot_count; k++)
-        if (p->knot_z[k] >= a && p->knot_z[k] <= b) {
-            double mu = p->scale * p->knot_g[k];
-            *lo = fmin(*lo, mu);
-            *hi = fmax(*hi, mu);
-        }
+    *lo = stats_of(p, i)[SEGMENT_LO];
+    *hi = stats_of(p, i)[SEGMENT_HI];
 }
 
 static double weighted_depth(const struct profile *p, const double *values)
 {
     double sum = 0.0;
     for (int i = 0; i < p->segment_count; i++)
-        sum += values[i] * (p->segment_z[i + 1] - p->segment_z[i]);
+        sum += values[i] * segment_length(p, i);
     return sum;
 }
 
@@ -51,27 +123,39 @@ double segment_control_depth(const struct profile *p)
     return weighted_depth(p, p->segment_control);
 }
 
-/* The grid's nodes are in order and no panel straddles a boundary (boundaries are knots). */
 double segment_walk_cost(const struct profile *p)
 {
-    const struct profile_grid *g = &p->grid;
     double cost = 0.0;
-    int s = 0;
-    for (int k = 0; k < g->node_count; k++) {
-        while (s + 1 < p->segment_count && g->z[k] >= p->segment_z[s + 1])
-            s++;
-        cost += g->weight[k] * p->segment_rate[s] * exp(-p->scale * g->running_g[k]);
-    }
+    for (int i = 0; i < p->segment_count; i++)
+        cost += p->segment_rate[i] * stats_of(p, i)[SEGMENT_SURVIVAL];
     return cost;
 }
 
 int segments_bound(const struct profile *p)
 {
-    for (int i = 0; i < p->segment_count; i++) {
-        double lo, hi;
-        segment_mu_range(p, i, &lo, &hi);
-        if (hi > p->segment_rate[i])
+    for (int i = 0; i < p->segment_count; i++)
+        if (stats_of(p, i)[SEGMENT_HI] > p->segment_rate[i])
             return 0;
-    }
     return 1;
+}
+
+double segment_steps_through(const struct profile *p)
+{
+    return p->segment_count + segment_rate_depth(p);
+}
+
+double segment_steps_uniform(const struct profile *p)
+{
+    double steps = 0.0;
+    for (int i = 0; i < p->segment_count; i++)
+        steps += (i + 1) * p->segment_rate[i] * segment_length(p, i);
+    return steps;
+}
+
+double segment_steps_absorbed(const struct profile *p)
+{
+    double crossings = 0.0;
+    for (int i = 0; i < p->segment_count; i++)
+        crossings += stats_of(p, i)[SEGMENT_END_T];
+    return crossings + segment_walk_cost(p);
 }

@@ -1,14 +1,35 @@
 /* A profile's majorant segments (core/profile.h) on the host: the integrals the closed forms
- * of the estimators that track them need, segment by segment. */
+ * of the estimators that track them need, segment by segment, and what the kernel's walk
+ * through them costs. */
 #ifndef TL_CORE_SEGMENTS_H
 #define TL_CORE_SEGMENTS_H
 
 #include "core/profile.h"
 
-/* int over segment i of (mu - centre)^power. */
+/* What profile.segment_stats holds of each segment, from the profile's quadrature grid and
+ * knots: they depend on mu alone, not on the segments' rates or controls. C2 to C4 are
+ * int (mu - mean)^j over the segment; SURVIVAL is int exp(-int_0^z mu) dz over it and END_T
+ * exp(-int_0^z mu) at its end; LO and HI the least and largest mu over it (at its knots,
+ * since mu is linear between them). */
+enum {
+    SEGMENT_MEAN,
+    SEGMENT_C2,
+    SEGMENT_C3,
+    SEGMENT_C4,
+    SEGMENT_SURVIVAL,
+    SEGMENT_END_T,
+    SEGMENT_LO,
+    SEGMENT_HI,
+    SEGMENT_STATS
+};
+
+/* Measures segment_stats (profile_set_segments and profile_set_scale call it). */
+void segments_measure(struct profile *p);
+
+/* int over segment i of (mu - centre)^power, power 0 to 4. */
 double segment_moment(const struct profile *p, int i, double centre, int power);
 
-/* The least and largest mu over segment i (at its knots: mu is linear between them). */
+/* The least and largest mu over segment i. */
 void segment_mu_range(const struct profile *p, int i, double *lo, double *hi);
 
 /* The majorant's optical depth sum_i rate_i (z_i+1 - z_i), and the control's. */
@@ -21,5 +42,23 @@ double segment_walk_cost(const struct profile *p);
 
 /* Whether every segment's majorant bounds mu in it. */
 int segments_bound(const struct profile *p);
+
+/* The expected iterations per sample of the kernel's walk through the segments
+ * (tl_segment_advance in kernels/tl_process.h), each of which either places a point in its
+ * segment or crosses the segment to the next; the walk of a sample whose samples have ended
+ * is not run (tl_segment_points), and the per-chunk sum of the majorant's depth
+ * (tl_process_init) is S / 1024 iterations of a lighter loop per sample, left out.
+ * - Through: tracking whose every sample runs to the end (residual ratio tracking): every
+ *   one of the S segments is crossed once and every point placed once, S + sum_i rate_i
+ *   |i|.
+ * - Uniform: Poisson sampling, whose Poisson(sum_i rate_i |i|) points each walk from 0 to
+ *   their own segment, uniform in the majorant's depth: segment i (counted from 0) takes
+ *   i + 1 iterations, in all sum_i (i + 1) rate_i |i|.
+ * - Absorbed: tracking that stops at the first real collision (delta tracking, bounding
+ *   majorants): segment i is crossed when the walk survives to its end, with probability
+ *   T(z_i+1), and the points placed are segment_walk_cost: sum_i T(z_i+1) + int rate T. */
+double segment_steps_through(const struct profile *p);
+double segment_steps_uniform(const struct profile *p);
+double segment_steps_absorbed(const struct profile *p);
 
 #endif

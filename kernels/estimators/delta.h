@@ -86,6 +86,14 @@ static double delta_expected_points(const struct estimator_context *ctx, const d
                                        : delta_cost(ctx->profile, params[0]);
 }
 
+/* The walk stops at the real collision (the segments bound mu, which the run checks). */
+static double delta_segment_steps(const struct estimator_context *ctx, const double *params,
+                                  unsigned sampling)
+{
+    (void)params, (void)sampling;
+    return segment_steps_absorbed(ctx->profile);
+}
+
 static double delta_log_weight_bound(const struct estimator_context *ctx, const double *params,
                                      double points)
 {
@@ -145,6 +153,7 @@ static const struct estimator tl_delta_estimator = {
     .default_sampling = TL_SAMPLING_TRACKING,
     .kernel_params = delta_kernel_params,
     .expected_points = delta_expected_points,
+    .segment_steps = delta_segment_steps,
     .points_quantile = process_points_quantile,
     .cost_variance = stopping_walk_cost_variance,
     .log_weight_bound = delta_log_weight_bound,

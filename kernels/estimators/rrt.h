@@ -86,6 +86,16 @@ static double rrt_expected_points(const struct estimator_context *ctx, const dou
     return params[0];
 }
 
+/* Every sample walks the whole ray (a factor of 0 does not end it); Poisson points each
+ * walk from the start (core/segments.h). */
+static double rrt_segment_steps(const struct estimator_context *ctx, const double *params,
+                                unsigned sampling)
+{
+    (void)params;
+    return sampling == TL_SAMPLING_POISSON ? segment_steps_uniform(ctx->profile)
+                                           : segment_steps_through(ctx->profile);
+}
+
 /* The largest |1 - (mu - mu_c) / mubar| (at mu_min or mu_max). */
 static double rrt_largest_factor(const struct profile *p, double mubar, double mu_c)
 {
@@ -159,6 +169,7 @@ static const struct estimator tl_rrt_estimator = {
     .kernel_params = rrt_kernel_params,
     .log_weight_scale = minus_mu_c,
     .expected_points = rrt_expected_points,
+    .segment_steps = rrt_segment_steps,
     .points_quantile = process_points_quantile,
     .log_weight_bound = rrt_log_weight_bound,
     .rounding_gain = residual_rounding_gain,

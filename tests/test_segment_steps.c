@@ -1,0 +1,193 @@
+/* The walk through majorant segments costs what the host predicts: the kernel's driver,
+ * built here in double with every iteration of its segment walk counted
+ * (TL_SEGMENT_STEP, kernels/tl_process.h), runs RRT (tracking and Poisson sampling) and
+ * delta tracking on profiles with segments (one of majorant 0), and the mean count per
+ * sample agrees with estimator_segment_steps within 5 standard errors of the measured mean
+ * (from the spread of chunk totals: a false alarm below 1e-6 per check), while each
+ * expectation also equals the same sum computed here directly from the segments, with the
+ * transmittance to each segment's end integrated exactly on the knots (mu is linear
+ * between them). A walk that ran on past a delta collision, or past a Poisson count, or
+ * an expectation that counted the segments reached instead of crossed, is many standard
+ * errors off. */
+#define TL_DOUBLE 1
+#include "check.h"
+#include "cl/kernel_data.h"
+#include "core/estimator.h"
+#include "core/fail.h"
+#include "core/profile.h"
+#include "core/run.h"
+#include "core/segments.h"
+
+static long segment_steps; /* the driver's walk iterations since the last reset */
+#define TL_SEGMENT_STEP() (segment_steps++)
+#include "../kernels/tl_estimators.h"
+
+#define TL_DRIVER_NAME rrt
+#include "../kernels/tl_driver.h"
+#undef TL_DRIVER_NAME
+#define TL_DRIVER_NAME delta
+#include "../kernels/tl_driver.h"
+#undef TL_DRIVER_NAME
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { CHUNKS = 256 }; /* of 1024 samples each */
+
+typedef void (*chunk_function)(tl_chunk *out, const tl_config *config, const tl_profile *profile,
+                               const tl_u32 *thresholds, tl_u32 seed, tl_u32 stream,
+                               tl_u32 sampling, tl_u64 chunk_begin, tl_u32 chunk_size);
+
+/* A profile on knots z_k = k / (n - 1) with mu from `mu`, and segments at every `every`-th
+ * knot, each with majorant `scale` times its largest mu (0 where mu is 0 throughout) and
+ * its mean as control (which an estimator without one, delta, must not get: the driver
+ * hands it (mu - control) / rate, as an image run with --control none does). */
+static void segmented_profile(struct profile *p, const double *mu, int n, int every, double scale)
+{
+    double z[64], b[64], rate[64], control[64];
+    for (int k = 0; k < n; k++)
+        z[k] = (double)k / (n - 1);
+    profile_from_knots(p, "segments", z, mu, n);
+    int m = 0;
+    for (int k = 0; k + every < n; k += every)
+        b[m++] = z[k];
+    b[m] = 1.0;
+    for (int i = 0; i < m; i++)
+        rate[i] = control[i] = 0.0;
+    profile_set_segments(p, m, b, rate, control);
+    for (int i = 0; i < m; i++) {
+        double lo, hi;
+        segment_mu_range(p, i, &lo, &hi);
+        p->segment_rate[i] = scale * hi;
+        p->segment_control[i] = segment_moment(p, i, 0.0, 1) / (b[i + 1] - b[i]);
+    }
+}
+
+/* int_0^z mu, exact for a piecewise-linear mu (the trapezoid rule on its knots). */
+static double depth_to(const struct profile *p, double z)
+{
+    double depth = 0.0;
+    for (int k = 0; k + 1 < p->knot_count && p->knot_z[k] < z; k++) {
+        double a = p->knot_z[k], b = fmin(p->knot_z[k + 1], z);
+        double mu_b = p->knot_g[k] + (p->knot_g[k + 1] - p->knot_g[k]) * (b - a) /
+                                         (p->knot_z[k + 1] - p->knot_z[k]);
+        depth += 0.5 * (p->knot_g[k] + mu_b) * (b - a) * p->scale;
+    }
+    return depth;
+}
+
+/* The expectations computed from the segments alone: through (RRT tracking), uniform
+ * (Poisson) and absorbed (delta), the last with int rate T by composite Simpson. */
+static void direct_steps(const struct profile *p, double out[3])
+{
+    out[0] = out[1] = out[2] = 0.0;
+    for (int i = 0; i < p->segment_count; i++) {
+        double a = p->segment_z[i], b = p->segment_z[i + 1], r = p->segment_rate[i];
+        out[0] += 1.0 + r * (b - a);
+        out[1] += (i + 1) * r * (b - a);
+        out[2] += exp(-depth_to(p, b));
+        const int n = 2000; /* Simpson's error: far below the 1e-9 asked */
+        double h = (b - a) / n, sum = 0.0;
+        for (int k = 0; k <= n; k++)
+            sum += (k == 0 || k == n ? 1 : k % 2 ? 4 : 2) * exp(-depth_to(p, a + k * h));
+        out[2] += r * sum * h / 3.0;
+    }
+}
+
+/* Runs CHUNKS chunks of the configuration with the instrumented driver; the mean steps per
+ * sample and its standard error. */
+static void measure(const struct estimator *e, chunk_function run_chunk, const struct profile *p,
+                    unsigned sampling, double *mean, double *se)
+{
+    struct run_definition run = {0};
+    run.estimator = e;
+    run.profile = *p;
+    estimator_segment_params(e, p, run.fixed);
+    run.plane = (struct plane){.width = 1, .height = 1, .has_y = e->y_param >= 0};
+    run.plane.x = (struct axis_range){run.fixed[e->x_param], run.fixed[e->x_param]};
+    if (e->y_param >= 0)
+        run.plane.y = (struct axis_range){run.fixed[e->y_param], run.fixed[e->y_param]};
+    run.tile = (struct tile){0, 1, 0, 1};
+    run.sampling = sampling;
+    run.precision = PRECISION_DOUBLE;
+    run.seed = 7;
+    run.stream = estimator_id(e);
+    run.samples = run.sample_end = (uint64_t)CHUNKS * TL_CHUNK_SAMPLES;
+    run.max_lookups = UINT64_C(1) << 40;
+    struct run_setup setup;
+    run_setup_build(&setup, &run, 1);
+    struct config_class classes[2];
+    config_classes_build(classes, &setup);
+    const struct config_class *c = classes[0].count ? &classes[0] : &classes[1];
+    const tl_config *record = (const tl_config *)c->records;
+    tl_profile profile = tl_profile_at(p->kind, record->knot_count, record->segment_count,
+                                       (const tl_real *)c->profile + record->profile_first);
+    double sum = 0.0, squares = 0.0;
+    for (int k = 0; k < CHUNKS; k++) {
+        tl_chunk chunk;
+        segment_steps = 0;
+        run_chunk(&chunk, record, &profile, setup.poisson.words, run.seed, run.stream, sampling,
+                  (tl_u64)k * TL_CHUNK_SAMPLES, TL_CHUNK_SAMPLES);
+        double per_sample = (double)segment_steps / TL_CHUNK_SAMPLES;
+        sum += per_sample;
+        squares += per_sample * per_sample;
+    }
+    *mean = sum / CHUNKS;
+    *se = sqrt(fmax(squares / CHUNKS - *mean * *mean, 0.0) / (CHUNKS - 1));
+    config_classes_free(classes);
+    run_setup_free(&setup);
+}
+
+static void check_walks(const char *name, const double *mu, int n, int every, double scale)
+{
+    struct profile p;
+    segmented_profile(&p, mu, n, every, scale);
+    struct estimator_context ctx = {&p, exp(-p.depth)};
+    const struct estimator *rrt = estimator_find("rrt"), *delta = estimator_find("delta");
+    struct {
+        const struct estimator *e;
+        chunk_function run_chunk;
+        unsigned sampling;
+        const char *walk;
+    } cases[] = {{rrt, tl_rrt_run_chunk, TL_SAMPLING_TRACKING, "rrt tracking"},
+                 {rrt, tl_rrt_run_chunk, TL_SAMPLING_POISSON, "rrt poisson"},
+                 {delta, tl_delta_run_chunk, TL_SAMPLING_TRACKING, "delta tracking"}};
+    double direct[3];
+    direct_steps(&p, direct);
+    for (int c = 0; c < 3; c++) {
+        if (c == 2 && scale < 1.0)
+            continue; /* delta on segments needs bounding majorants */
+        if (c == 2)
+            for (int i = 0; i < p.segment_count; i++)
+                p.segment_control[i] = 0.0;
+        double params[ESTIMATOR_MAX_PARAMS] = {0.0};
+        estimator_segment_params(cases[c].e, &p, params);
+        double predicted = estimator_segment_steps(cases[c].e, &ctx, params, cases[c].sampling);
+        CHECK(fabs(predicted - direct[c]) <= 1e-9 * direct[c],
+              "%s, %s: the host expects %.15g steps, the segments' sum is %.15g", name,
+              cases[c].walk, predicted, direct[c]);
+        double mean, se;
+        measure(cases[c].e, cases[c].run_chunk, &p, cases[c].sampling, &mean, &se);
+        CHECK(fabs(mean - predicted) <= 5.0 * se && se < 0.01 * predicted,
+              "%s, %s: the kernel's walk took %.6g +- %.2g steps per sample, predicted %.6g", name,
+              cases[c].walk, mean, se, predicted);
+    }
+    profile_free(&p);
+}
+
+int main(void)
+{
+    /* A zero stretch (one segment of majorant 0), a peak and a tail; depth about 1.2. */
+    static const double bumps[21] = {0.2, 0.4, 0.9, 1.6, 1.1, 0.6, 0.0, 0.0, 0.0, 0.0, 0.5,
+                                     2.4, 3.0, 2.2, 1.0, 0.7, 0.9, 1.3, 0.8, 0.3, 0.1};
+    check_walks("6 segments", bumps, 21, 3, 1.0);
+    check_walks("6 loose segments", bumps, 21, 3, 2.5);
+    check_walks("6 segments below mu", bumps, 21, 3, 0.6); /* RRT only */
+    /* Many short segments, as a fine grid gives: each knot interval one; depth about 3. */
+    double many[41];
+    for (int k = 0; k < 41; k++)
+        many[k] = 3.0 * (1.0 + sin(0.7 * k)) * (k % 9 == 4 ? 0.0 : 1.0);
+    check_walks("40 segments", many, 41, 1, 1.0);
+    return check_summary();
+}
