@@ -92,7 +92,7 @@ static int parse_cost_model(const char *text, struct cost_model *out)
         tl_usage_error("--cost-model '%s': nanoseconds per sample must be >= 0 and per lookup "
                        "> 0",
                        text_quoted(text));
-    *out = (struct cost_model){1e-9 * ns_sample, 1e-9 * ns_lookup};
+    *out = (struct cost_model){1e-9 * ns_sample, 1e-9 * ns_lookup, NAN};
     return 1;
 }
 
@@ -212,7 +212,7 @@ static struct cost_model calibrate(const struct job *j, const struct cl_target *
                 "per lookup); taking %.3g ns per lookup and nothing per sample\n",
                 j->e->name, 1e9 * c.per_sample, 1e9 * c.per_lookup,
                 1e9 * full.seconds / full.lookups);
-        c = (struct cost_model){0.0, full.seconds / full.lookups};
+        c = (struct cost_model){0.0, full.seconds / full.lookups, NAN};
     }
     return c;
 }
@@ -294,7 +294,7 @@ static void pilot(struct job *j, const struct cl_target *target, const struct bu
                 p.variance = result_variance(m);
                 p.bias = e->unbiased ? 0.0 : p.mean - ctx.transmittance;
                 p.lookups = e->expected_points(&ctx, p.params, run.sampling);
-                p.seconds_per_sample = a->cost.per_sample + a->cost.per_lookup * p.lookups;
+                p.seconds_per_sample = cost_model_seconds(&a->cost, 1.0, p.lookups, 0.0);
                 p.samples = budget_samples(b, p.seconds_per_sample);
                 p.error = p.variance + p.samples * p.bias * p.bias;
                 p.mse = p.error / p.samples;

@@ -82,6 +82,7 @@ struct cost_model cost_model_fit(const struct plane_timing *full, const struct p
     struct cost_model c = {
         (full->seconds * half->lookups - half->seconds * full->lookups) / det,
         (full->samples * half->seconds - half->samples * full->seconds) / det,
+        NAN, /* a plane of a profile walks no segments */
     };
     return c;
 }

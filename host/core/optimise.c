@@ -14,6 +14,13 @@ enum {
 const struct search_limits SEARCH_DEFAULTS = {16.0, 256};
 static const double FINEST_STEP = 1e-6; /* of an axis, where the pattern search stops */
 
+double cost_model_seconds(const struct cost_model *c, double samples, double lookups,
+                          double segment_steps)
+{
+    double seconds = c->per_sample * samples + c->per_lookup * lookups;
+    return segment_steps > 0.0 ? seconds + c->per_segment * segment_steps : seconds;
+}
+
 double budget_samples(const struct budget *b, double seconds_per_sample)
 {
     return b->in_seconds ? floor(b->amount / seconds_per_sample) : b->amount;
@@ -61,8 +68,9 @@ static double summed_relsd(const double *variance, const double *log_kurtosis, i
     return sqrt(spread) / total;
 }
 
-/* An image's figures are its rays' summed: variance, bias and lookups (of one sample of
- * every ray), and the error sum_r (Var_r + N bias_r^2), N x the image's summed MSE. */
+/* An image's figures are its rays' summed: variance, bias, lookups and segment steps (of
+ * one sample of every ray), and the error sum_r (Var_r + N bias_r^2), N x the image's
+ * summed MSE; one sample of every ray costs the per-sample overhead once per ray. */
 void predict(const struct estimator *e, unsigned sampling, const struct advise_medium *m,
              const double *params, const struct cost_model *cost, const struct budget *b,
              struct prediction *out)
@@ -76,7 +84,11 @@ void predict(const struct estimator *e, unsigned sampling, const struct advise_m
     double *log_kurtosis = variance + m->ray_count;
     for (int r = 0; r < m->ray_count; r++) {
         struct estimator_reference ref;
-        reference_of(e, sampling, &m->rays[r], params, &ref);
+        double ray_params[ESTIMATOR_MAX_PARAMS];
+        memcpy(ray_params, params, sizeof ray_params);
+        estimator_segment_params(e, m->rays[r].profile, ray_params);
+        reference_of(e, sampling, &m->rays[r], ray_params, &ref);
+        out->segment_steps += estimator_segment_steps(e, &m->rays[r], ray_params, sampling);
         double bias = e->unbiased ? 0.0 : ref.mean - m->rays[r].transmittance;
         out->mean += ref.mean;
         out->variance += ref.variance;
@@ -88,7 +100,8 @@ void predict(const struct estimator *e, unsigned sampling, const struct advise_m
         if (m->ray_count == 1)
             out->log_kurtosis = ref.log_kurtosis;
     }
-    out->seconds_per_sample = cost->per_sample + cost->per_lookup * out->lookups;
+    out->seconds_per_sample =
+        cost_model_seconds(cost, m->ray_count, out->lookups, out->segment_steps);
     out->samples = budget_samples(b, out->seconds_per_sample);
     out->error = out->variance + out->samples * bias_squares;
     out->mse = out->error / out->samples;
@@ -314,5 +327,52 @@ int optimise(const struct estimator *e, unsigned sampling, const struct advise_m
             refine(&s, axes, count);
     }
     *best = s.best;
+    return s.evaluations;
+}
+
+struct line_search {
+    struct search_axis axis;
+    line_evaluate evaluate;
+    void *data;
+    int evaluations;
+    double best_u;
+    struct prediction best;
+};
+
+/* Evaluates at axis coordinate u and keeps the best; returns 1 if it is. */
+static int try_line(struct line_search *s, double u)
+{
+    u = fmin(fmax(u, 0.0), 1.0);
+    struct prediction p;
+    s->evaluate(axis_value(&s->axis, u), s->data, &p);
+    s->evaluations++;
+    if (!prediction_better(&p, &s->best))
+        return 0;
+    s->best = p;
+    s->best_u = u;
+    return 1;
+}
+
+int optimise_line(double lo, double hi, int log_scale, line_evaluate evaluate, void *data,
+                  struct prediction *best, double *best_v)
+{
+    struct line_search s = {
+        .axis = {.lo = lo, .hi = hi, .log_scale = log_scale}, .evaluate = evaluate, .data = data};
+    s.best.efficiency = NAN;
+    if (!(hi > lo)) {
+        try_line(&s, 0.0);
+    } else {
+        for (int i = 0; i < GRID; i++)
+            try_line(&s, (i + 0.5) / GRID);
+        for (double h = 1.0 / GRID; h > FINEST_STEP && isfinite(s.best.efficiency);) {
+            double centre = s.best_u;
+            int moved = try_line(&s, centre - h);
+            moved |= try_line(&s, centre + h);
+            if (!moved)
+                h /= 2.0;
+        }
+    }
+    *best = s.best;
+    *best_v = axis_value(&s.axis, s.best_u);
     return s.evaluations;
 }

@@ -6,10 +6,17 @@
 
 #include "core/estimator.h"
 
-/* Wall time of a sample on a device: per_sample + per_lookup x lookups (bench's fit). */
+/* Wall time of a sample on a device: per_sample + per_lookup x lookups (bench's fit) +
+ * per_segment x the iterations of the walk through majorant segments (core/segments.h),
+ * which only a run on segments makes. per_segment is NaN where it was not measured. */
 struct cost_model {
-    double per_sample, per_lookup; /* seconds */
+    double per_sample, per_lookup, per_segment; /* seconds */
 };
+
+/* The seconds of `samples` samples (an image: one per ray) that look up `lookups` times and
+ * walk `segment_steps` iterations through segments in all. */
+double cost_model_seconds(const struct cost_model *c, double samples, double lookups,
+                          double segment_steps);
 
 /* The budget per estimator: samples, or seconds (then it gets as many samples as fit). */
 struct budget {
@@ -29,7 +36,8 @@ struct prediction {
     double params[ESTIMATOR_MAX_PARAMS];
     double mean, variance, bias; /* per sample, summed over the rays */
     double lookups;              /* expected lookups per sample */
-    double seconds_per_sample;   /* by the cost model */
+    double segment_steps;        /* expected iterations of the segment walk per sample */
+    double seconds_per_sample;   /* by the cost model (an image: one sample of every ray) */
     double samples;              /* N at the budget */
     double error;                /* variance + N bias^2: N x the MSE at the budget */
     double mse;                  /* error / N */
@@ -42,7 +50,9 @@ struct prediction {
 /* The samples a configuration costing seconds_per_sample gets from the budget. */
 double budget_samples(const struct budget *b, double seconds_per_sample);
 
-/* The prediction for params from the closed forms (the estimator must have a variance). */
+/* The prediction for params from the closed forms (the estimator must have a variance). On
+ * a ray with majorant segments the run takes its rate and control from them
+ * (estimator_segment_params), and so does the prediction. */
 void predict(const struct estimator *e, unsigned sampling, const struct advise_medium *m,
              const double *params, const struct cost_model *cost, const struct budget *b,
              struct prediction *out);
@@ -85,6 +95,14 @@ void default_params(const struct estimator *e, const struct advise_medium *m, co
 int optimise(const struct estimator *e, unsigned sampling, const struct advise_medium *m,
              const double *fixed, const struct search_limits *limits, const struct cost_model *cost,
              const struct budget *b, struct prediction *best);
+
+/* A search along one axis [lo, hi] (a log scale where log_scale) of a family of media or
+ * configurations: evaluate(v, data, out) predicts the one at v. The grid and the pattern
+ * search of optimise(), on one real axis; *best_v gets the best v (lo where lo == hi, one
+ * evaluation). Returns the evaluations made. */
+typedef void (*line_evaluate)(double v, void *data, struct prediction *out);
+int optimise_line(double lo, double hi, int log_scale, line_evaluate evaluate, void *data,
+                  struct prediction *best, double *best_v);
 
 /* Zero error up to the closed forms' rounding (error below 1e-12 T^2): the estimator is
  * exact for this medium (const, step), and its efficiency measures rounding. */
