@@ -3,12 +3,14 @@
 #include "io/output_files.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 enum { MAX_ENTRIES = 512, KEY_SIZE = 800, NAME_SIZE = 64 };
+static const char UNMEASURED[] = "-"; /* a term not measured (an estimator off segments) */
 
 struct entry {
     char device[KEY_SIZE], estimator[NAME_SIZE];
@@ -60,13 +62,19 @@ static void read_cache(void)
             continue;
         struct entry *e = &entries[entry_count];
         char *device = strtok(line, "\t"), *estimator = strtok(NULL, "\t"),
-             *per_sample = strtok(NULL, "\t"), *per_lookup = strtok(NULL, "\t\n");
+             *per_sample = strtok(NULL, "\t\n"), *per_lookup = strtok(NULL, "\t\n"),
+             *per_segment = strtok(NULL, "\t\n");
         if (!per_lookup || strlen(device) >= KEY_SIZE || strlen(estimator) >= NAME_SIZE)
             continue;
-        char *end1, *end2;
+        char *end1, *end2, *end3 = "";
         e->model.per_sample = strtod(per_sample, &end1);
         e->model.per_lookup = strtod(per_lookup, &end2);
-        if (*end1 || *end2 || !(e->model.per_sample >= 0.0) || !(e->model.per_lookup > 0.0))
+        /* A line of four fields (an older build's) or "-" has no per-segment term. */
+        e->model.per_segment = NAN;
+        if (per_segment && strcmp(per_segment, UNMEASURED) != 0)
+            e->model.per_segment = strtod(per_segment, &end3);
+        if (*end1 || *end2 || *end3 || !(e->model.per_sample >= 0.0) ||
+            !(e->model.per_lookup > 0.0) || e->model.per_segment < 0.0)
             continue;
         strcpy(e->device, device);
         strcpy(e->estimator, estimator);
@@ -94,11 +102,15 @@ static int write_entries(const char *temp, void *data)
     if (!f)
         return -1;
     fputs("# tracklab cost models (advise --recalibrate renews them): device\testimator\t"
-          "seconds per sample\tseconds per lookup\n",
+          "seconds per sample\tseconds per lookup\tseconds per segment step\n",
           f);
-    for (int i = 0; i < entry_count; i++)
-        fprintf(f, "%s\t%s\t%.17g\t%.17g\n", entries[i].device, entries[i].estimator,
-                entries[i].model.per_sample, entries[i].model.per_lookup);
+    for (int i = 0; i < entry_count; i++) {
+        const struct cost_model *m = &entries[i].model;
+        char segment[32];
+        snprintf(segment, sizeof segment, "%.17g", m->per_segment);
+        fprintf(f, "%s\t%s\t%.17g\t%.17g\t%s\n", entries[i].device, entries[i].estimator,
+                m->per_sample, m->per_lookup, isnan(m->per_segment) ? UNMEASURED : segment);
+    }
     return fclose(f) == 0 ? 0 : -1;
 }
 

@@ -1,7 +1,9 @@
 /* Cost models kept between runs, per device and estimator, in the user's cache directory
  * ($XDG_CACHE_HOME/tracklab/cost-models.tsv, else ~/.cache/...): one line each, device key,
- * estimator, seconds per sample, seconds per lookup. A line that does not parse is ignored
- * (and dropped at the next store). */
+ * estimator, seconds per sample, seconds per lookup, seconds per segment step ("-" where not
+ * measured: an estimator that does not run on segments). A line of an older build, without
+ * the last field, reads with per_segment NaN (advise measures that model again where it
+ * needs the term); a line that does not parse is ignored (and dropped at the next store). */
 #ifndef TL_CLI_COST_CACHE_H
 #define TL_CLI_COST_CACHE_H
 
