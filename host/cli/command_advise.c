@@ -383,6 +383,7 @@ static int compare_advice(const void *x, const void *y)
 struct image {
     int count, empty, width, height;
     struct profile *profiles;
+    double *points; /* each ray's (u, v) */
     struct estimator_context *rays;
     double transmittance; /* the mean over every pixel, empty ones (T = 1) included */
     char name[320], densest[64], size[32]; /* size: --size, WxH */
@@ -579,8 +580,8 @@ static void take_image(struct parsed_args *args, struct image *im, const struct 
                        "a smaller image",
                        text_quoted(args->value[OPT_SIZE]), IMAGE_MAX_RAYS);
     double densest[2];
-    im->count =
-        volume_request_image(args, im->width, im->height, &im->profiles, &im->empty, densest);
+    im->count = volume_request_image(args, im->width, im->height, &im->profiles, &im->empty,
+                                     densest, &im->points);
     if (im->count == 0)
         tl_usage_error("no ray of the %dx%d image of %s meets density: check --view and "
                        "'tracklab volumes %s'",
@@ -628,6 +629,7 @@ static void image_free(struct image *im)
     for (int i = 0; i < im->count; i++)
         profile_free(&im->profiles[i]);
     free(im->profiles);
+    free(im->points);
     free(im->rays);
 }
 

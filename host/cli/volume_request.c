@@ -90,8 +90,17 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
     free(mu);
 }
 
-enum control_kind { CONTROL_NONE, CONTROL_MEAN, CONTROL_MID, CONTROL_MIN };
-static const char *const CONTROL_KINDS[] = {"none", "mean", "mid", "min", NULL};
+static const char *const CONTROL_NAMES[] = {"none", "mean", "mid", "min", NULL};
+
+const char *control_kind_name(enum control_kind kind)
+{
+    return CONTROL_NAMES[kind];
+}
+
+enum control_kind parse_control_kind(const char *text)
+{
+    return (enum control_kind)parse_choice("--control", text, CONTROL_NAMES);
+}
 
 /* A majorant cell's control of that kind, from its bound, minorant and mean. */
 static double cell_control(enum control_kind kind, double max, double min, double mean)
@@ -133,46 +142,65 @@ static int knots_with_boundaries(const double *z, const double *mu, int n, doubl
     return count;
 }
 
-/* An image ray through the cells of a majorant grid: its profile with the cells' segments,
- * majorant `scale` times each cell's bound and the chosen control (0 without one), in the
- * profile's units (world values times the ray's length). */
-static void segmented_ray_profile(const struct parsed_args *args, const struct volume *volume,
-                                  const struct volume_view *view, const struct majorant_grid *grid,
-                                  double u, double w, double scale, enum control_kind control_kind,
-                                  struct profile *profile)
+/* The plain ray (a profile of the view through (u, w), scale 1 or another) through the
+ * cells of a majorant grid: *ray its profile with the cells' segments, their rates and
+ * controls still 0, and *cells the bound, minorant and mean of each segment's cell (3 per
+ * segment, the volume's units, malloc'd). Returns the segment count. */
+static int segment_ray(const struct volume *volume, const struct volume_view *view,
+                       const struct majorant_grid *grid, const struct profile *plain, double u,
+                       double w, struct profile *ray, double **cells_out)
 {
-    struct profile plain;
-    ray_profile(args, volume, view, u, w, &plain);
-    struct volume_ray ray = volume_view_ray(view, u, w);
+    struct volume_ray line = volume_view_ray(view, u, w);
     struct majorant_segment *cells;
-    int m = majorant_grid_segments(grid, volume, &ray, &cells);
+    int m = majorant_grid_segments(grid, volume, &line, &cells);
     if (m <= 0)
         tl_runtime_error("the ray through %g,%g crosses no majorant cell", u, w);
-    double length = view->hi[view->axis] - view->lo[view->axis];
     double *b = malloc((size_t)(3 * m + 1) * sizeof *b);
-    if (!b)
+    *cells_out = malloc((size_t)(3 * m) * sizeof **cells_out);
+    if (!b || !*cells_out)
         tl_runtime_error("out of memory for a ray's segments");
-    double *rate = b + m + 1, *control = rate + m;
+    double *zero = b + m + 1, *kept_cells = *cells_out;
     int kept = 0; /* cells the ray only grazes (no length) are left out */
     for (int i = 0; i < m; i++) {
         if (!(cells[i].t1 - cells[i].t0 > 1e-12) && m > 1)
             continue;
         b[kept] = kept == 0 ? 0.0 : cells[i].t0; /* the ray spans the support: t 0 to 1 */
-        rate[kept] = scale * cells[i].max * length;
-        control[kept] =
-            cell_control(control_kind, cells[i].max, cells[i].min, cells[i].mean) * length;
+        zero[kept] = zero[kept + m] = 0.0;
+        kept_cells[3 * kept] = cells[i].max;
+        kept_cells[3 * kept + 1] = cells[i].min;
+        kept_cells[3 * kept + 2] = cells[i].mean;
         kept++;
     }
     m = kept;
     b[m] = 1.0;
     free(cells);
     double *z, *mu;
-    int knots = knots_with_boundaries(plain.knot_z, plain.knot_g, plain.knot_count, b, m, &z, &mu);
-    profile_from_knots(profile, plain.name, z, mu, knots);
-    profile_set_segments(profile, m, b, rate, control);
+    int knots =
+        knots_with_boundaries(plain->knot_z, plain->knot_g, plain->knot_count, b, m, &z, &mu);
+    profile_from_knots(ray, plain->name, z, mu, knots);
+    if (plain->scale != 1.0)
+        profile_set_scale(ray, plain->scale);
+    profile_set_segments(ray, m, b, zero, zero + m);
     free(z);
     free(b);
-    profile_free(&plain);
+    return m;
+}
+
+/* Segment i's majorant `scale` times its cell's bound and its control of that kind, in the
+ * profile's units: the volume's values times the ray's length (and the profile's own scale,
+ * where a transmittance set one). */
+static void set_segment_constants(struct profile *ray, const double *cells, double length,
+                                  enum control_kind kind, double scale)
+{
+    for (int i = 0; i < ray->segment_count; i++) {
+        const double *c = cells + 3 * i;
+        ray->segment_rate[i] = scale * c[0] * length;
+        ray->segment_control[i] = cell_control(kind, c[0], c[1], c[2]) * length;
+        if (ray->scale != 1.0) {
+            ray->segment_rate[i] *= ray->scale;
+            ray->segment_control[i] *= ray->scale;
+        }
+    }
 }
 
 void volume_request_profile(const struct parsed_args *args, struct profile *profile)
@@ -204,7 +232,7 @@ static struct profile *allocate_rays(int width, int height)
 }
 
 int volume_request_image(const struct parsed_args *args, int width, int height,
-                         struct profile **profiles, int *empty, double densest[2])
+                         struct profile **profiles, int *empty, double densest[2], double **points)
 {
     struct volume volume;
     struct volume_view view;
@@ -216,6 +244,9 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
     int count = 0;
     double deepest = 0.0;
     *empty = 0;
+    *points = malloc((size_t)width * (size_t)height * 2 * sizeof **points);
+    if (!*points)
+        tl_runtime_error("out of memory for %dx%d rays", width, height);
     for (int i = 0; i < width * height; i++) {
         struct profile *p = &(*profiles)[i];
         if (!(p->depth > 0.0)) {
@@ -223,14 +254,105 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
             ++*empty;
             continue;
         }
+        double u = (i % width + 0.5) / width, w = (i / width + 0.5) / height;
         if (p->depth > deepest) {
             deepest = p->depth;
-            densest[0] = (i % width + 0.5) / width;
-            densest[1] = (i / width + 0.5) / height;
+            densest[0] = u;
+            densest[1] = w;
         }
+        (*points)[2 * count] = u;
+        (*points)[2 * count + 1] = w;
         (*profiles)[count++] = *p;
     }
     return count;
+}
+
+void volume_request_ray_point(const struct parsed_args *args, double point[2])
+{
+    point[0] = point[1] = 0.5;
+    if (args->value[OPT_RAY])
+        parse_ray(args->value[OPT_RAY], &point[0], &point[1]);
+}
+
+int volume_request_finest_grid(const struct parsed_args *args)
+{
+    struct volume volume;
+    struct volume_view view;
+    double u, w;
+    open_view(args, &volume, &view, &u, &w);
+    int finest = majorant_grid_finest(&volume);
+    volume_free(&volume);
+    return finest;
+}
+
+void volume_request_global(const struct parsed_args *args, enum control_kind kind, double scale,
+                           double *majorant, double *control)
+{
+    struct volume volume;
+    struct volume_view view;
+    double u, w;
+    open_view(args, &volume, &view, &u, &w);
+    struct majorant_grid grid;
+    majorant_grid_build(&grid, &volume, 1);
+    double length = view.hi[view.axis] - view.lo[view.axis];
+    *majorant = scale * grid.max[0] * length;
+    *control = cell_control(kind, grid.max[0], grid.min[0], grid.mean[0]) * length;
+    majorant_grid_free(&grid);
+    volume_free(&volume);
+}
+
+void volume_request_grid_rays(const struct parsed_args *args, int cells,
+                              const struct profile *plain, const double *points, int count,
+                              struct grid_rays *out)
+{
+    struct volume volume;
+    struct volume_view view;
+    double u, w;
+    open_view(args, &volume, &view, &u, &w);
+    struct majorant_grid grid;
+    majorant_grid_build(&grid, &volume, cells);
+    *out = (struct grid_rays){count, cells, view.hi[view.axis] - view.lo[view.axis], NULL, NULL};
+    out->rays = allocate_rays(count, 1);
+    out->cells_of = calloc((size_t)count, sizeof *out->cells_of);
+    if (!out->cells_of)
+        tl_runtime_error("out of memory for %d rays' segments", count);
+    for (int i = 0; i < count; i++)
+        segment_ray(&volume, &view, &grid, &plain[i], points[2 * i], points[2 * i + 1],
+                    &out->rays[i], &out->cells_of[i]);
+    majorant_grid_free(&grid);
+    volume_free(&volume);
+}
+
+void grid_rays_set(struct grid_rays *g, enum control_kind kind, double scale)
+{
+    for (int i = 0; i < g->count; i++)
+        set_segment_constants(&g->rays[i], g->cells_of[i], g->length, kind, scale);
+}
+
+void grid_rays_free(struct grid_rays *g)
+{
+    for (int i = 0; i < g->count; i++) {
+        profile_free(&g->rays[i]);
+        free(g->cells_of[i]);
+    }
+    free(g->rays);
+    free(g->cells_of);
+    memset(g, 0, sizeof *g);
+}
+
+int parse_majorant_grid(const char *text)
+{
+    return (int)parse_count("--majorant-grid", text, 1, 1 << 16);
+}
+
+double parse_majorant_scale(const char *text)
+{
+    double scale = parse_real("--majorant-scale", text);
+    if (!(scale > 0.0 && scale <= 1e6))
+        tl_usage_error("--majorant-scale %s must lie in (0, 1e6]: the majorant is S times the "
+                       "grid's bound",
+                       text_quoted(text));
+    return scale;
 }
 
 /* --majorant-grid N, --majorant-scale S and --control KIND (default mean: the seed's best
@@ -238,23 +360,12 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
 static enum control_kind parse_majorant_options(const struct parsed_args *args,
                                                 struct image_medium *m)
 {
-    m->majorant_cells =
-        args->value[OPT_MAJORANT_GRID]
-            ? (int)parse_count("--majorant-grid", args->value[OPT_MAJORANT_GRID], 1, 1 << 16)
-            : 1;
-    m->majorant_scale = 1.0;
-    if (args->value[OPT_MAJORANT_SCALE]) {
-        m->majorant_scale = parse_real("--majorant-scale", args->value[OPT_MAJORANT_SCALE]);
-        if (!(m->majorant_scale > 0.0 && m->majorant_scale <= 1e6))
-            tl_usage_error("--majorant-scale %s must lie in (0, 1e6]: the majorant is S times "
-                           "the grid's bound",
-                           text_quoted(args->value[OPT_MAJORANT_SCALE]));
-    }
+    const char *cells = args->value[OPT_MAJORANT_GRID], *scale = args->value[OPT_MAJORANT_SCALE];
+    m->majorant_cells = cells ? parse_majorant_grid(cells) : 1;
+    m->majorant_scale = scale ? parse_majorant_scale(scale) : 1.0;
     enum control_kind kind =
-        args->value[OPT_CONTROL]
-            ? (enum control_kind)parse_choice("--control", args->value[OPT_CONTROL], CONTROL_KINDS)
-            : CONTROL_MEAN;
-    snprintf(m->control_kind, sizeof m->control_kind, "%s", CONTROL_KINDS[kind]);
+        args->value[OPT_CONTROL] ? parse_control_kind(args->value[OPT_CONTROL]) : CONTROL_MEAN;
+    snprintf(m->control_kind, sizeof m->control_kind, "%s", control_kind_name(kind));
     return kind;
 }
 
@@ -273,12 +384,18 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
     m->rays = allocate_rays(width, height);
     struct majorant_grid grid;
     majorant_grid_build(&grid, &volume, m->majorant_cells);
-    if (m->majorant_cells == 1) {
-        image_rays(args, &volume, &view, width, height, m->rays);
-    } else {
-        for (int i = 0; i < m->count; i++)
-            segmented_ray_profile(args, &volume, &view, &grid, (i % width + 0.5) / width,
-                                  (i / width + 0.5) / height, m->majorant_scale, kind, &m->rays[i]);
+    image_rays(args, &volume, &view, width, height, m->rays);
+    double length = view.hi[view.axis] - view.lo[view.axis];
+    if (m->majorant_cells > 1) {
+        for (int i = 0; i < m->count; i++) {
+            struct profile plain = m->rays[i];
+            double *cells;
+            segment_ray(&volume, &view, &grid, &plain, (i % width + 0.5) / width,
+                        (i / width + 0.5) / height, &m->rays[i], &cells);
+            set_segment_constants(&m->rays[i], cells, length, kind, m->majorant_scale);
+            free(cells);
+            profile_free(&plain);
+        }
         majorant_grid_free(&grid);
         majorant_grid_build(&grid, &volume, 1);
     }
@@ -287,7 +404,6 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
      * crosses it whole, so in the rays' units each is the world value times the ray's
      * length. With finer grids each ray has its segments, and these give its mubar and mu_c
      * (their optical depths, core/run.c); the constants then only describe the volume. */
-    double length = view.hi[view.axis] - view.lo[view.axis];
     m->majorant = m->majorant_scale * grid.max[0] * length;
     m->control = cell_control(kind, grid.max[0], grid.min[0], grid.mean[0]) * length;
     majorant_grid_free(&grid);

@@ -17,10 +17,53 @@ void volume_request_profile(const struct parsed_args *args, struct profile *prof
 /* The image of the view (--view) of the volume, width x height pixels: the rays through
  * the pixel centres (u = (ix + 0.5) / width, v = (iy + 0.5) / height) that meet density,
  * as profiles (*profiles malloc'd, free each with profile_free). Returns how many; *empty
- * gets how many rays missed (T = 1 exactly, nothing to estimate); *densest the index of the
- * ray of largest optical depth and (u, v) its point. */
+ * gets how many rays missed (T = 1 exactly, nothing to estimate); *densest the point
+ * (u, v) of the ray of largest optical depth; *points (malloc'd) every ray's, 2 each. */
 int volume_request_image(const struct parsed_args *args, int width, int height,
-                         struct profile **profiles, int *empty, double densest[2]);
+                         struct profile **profiles, int *empty, double densest[2], double **points);
+
+/* --ray's point (u, v) (default 0.5,0.5). */
+void volume_request_ray_point(const struct parsed_args *args, double point[2]);
+
+/* The kinds of control a majorant grid's cell gives a segment (--control): 0 (ratio
+ * tracking), the mean of mu over the cell, the midpoint of its minorant and bound, the
+ * minorant. */
+enum control_kind { CONTROL_NONE, CONTROL_MEAN, CONTROL_MID, CONTROL_MIN, CONTROL_KINDS };
+const char *control_kind_name(enum control_kind kind);
+/* --control's word; another is a usage error. */
+enum control_kind parse_control_kind(const char *text);
+/* --majorant-grid N (a whole number from 1; the volume's limit is checked where the grid
+ * is built) and --majorant-scale S (in (0, 1e6]); others are usage errors. */
+int parse_majorant_grid(const char *text);
+double parse_majorant_scale(const char *text);
+
+/* The finest majorant grid the options' volume allows (one voxel per cell along its
+ * shortest axis). */
+int volume_request_finest_grid(const struct parsed_args *args);
+
+/* One global majorant of the options' view (--majorant-grid 1): `scale` times the volume's
+ * largest value, and the volume's control of that kind, in the rays' units (the values
+ * times the ray's length), as an image run sets its mubar and mu_c. */
+void volume_request_global(const struct parsed_args *args, enum control_kind kind, double scale,
+                           double *majorant, double *control);
+
+/* Rays of the options' view through a majorant grid of `cells` per axis: plain[i], the
+ * profile of the view's ray through (points[2i], points[2i + 1]), with its segments through
+ * the cells, and each segment's cell bound, minorant and mean kept, so that grid_rays_set
+ * gives them any control and majorant scale without building them again. */
+struct grid_rays {
+    int count, cells;
+    double length;        /* the rays' world length: the profiles' unit */
+    struct profile *rays; /* with segments */
+    double **cells_of;    /* per ray, 3 per segment: the cell's max, min and mean */
+};
+void volume_request_grid_rays(const struct parsed_args *args, int cells,
+                              const struct profile *plain, const double *points, int count,
+                              struct grid_rays *out);
+/* Every segment's majorant `scale` times its cell's bound, its control of that kind, as an
+ * image run sets them (--majorant-scale, --control). */
+void grid_rays_set(struct grid_rays *g, enum control_kind kind, double scale);
+void grid_rays_free(struct grid_rays *g);
 
 /* An image run's medium (render --volume without --ray): the rays through the centres of
  * the view's width x height pixels, u = (ix + 0.5) / width, v = (iy + 0.5) / height, and
