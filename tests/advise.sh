@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # tracklab advise: bad input (exit 2, one line, nothing written), the budget refusals with
 # the smallest budget that works, the outputs (table, JSON with the estimators' parameter
-# names, CSV), the cost-model cache, a known optimum (RRT at fixed mubar: mu_c = the mean
-# of mu), and --verify: measured against predicted within the statistical errors.
+# names, CSV), the cost-model cache (and its lines of an older build), a known optimum (RRT
+# at fixed mubar: mu_c = the mean of mu), and --verify: measured against predicted within
+# the statistical errors.
 . "$(dirname "$0")/lib.sh"
 PYTHON=${1:-python3}
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -21,7 +22,7 @@ expect_status 2 "no estimator of --estimators takes --steps" -- $a --steps 4
 expect_status 2 "rrt's mubar must be above 0" -- $a --mubar=-1
 expect_status 2 "--cost-model '5': give nanoseconds per sample and per lookup" -- \
     advise --profile bump --cost-model 5 --json out.json
-expect_status 2 "--cost-model '5,0': nanoseconds per sample must be >= 0 and per lookup > 0" -- \
+expect_status 2 "--cost-model '5,0': nanoseconds per sample must be >= 0, per lookup > 0" -- \
     advise --profile bump --cost-model 5,0 --json out.json
 expect_status 2 "--estimators: unknown estimator 'rrrt'" -- $a --estimators rrrt
 expect_status 2 "--exr is not an option of 'tracklab advise'" -- $a --exr out.exr
@@ -77,6 +78,21 @@ if grep -q "calibrating the cost model of rrt" first.txt && grep -q "(calibrated
     grep -q "(cache)" second.txt && ! grep -q calibrating second.txt &&
     grep -q "calibrating" third.txt && [ "$(grep -c "	rrt	" cache/tracklab/cost-models.tsv)" = 1 ]
 then pass; else fail "cost cache: $(cat first.txt second.txt third.txt)"; fi
+# rrt runs on majorant segments: its calibration measured the segment walk's term too. A
+# line of an older build, without that term, still reads: a profile's advice takes it as it
+# is; a volume's, which charges the walk, measures the model again whole and keeps it.
+cache=cache/tracklab/cost-models.tsv
+if awk -F'\t' '$2 == "rrt" { found = NF == 5 && $5 + 0 >= 0 && $5 != "-" } END { exit !found }' \
+    "$cache"; then pass; else fail "rrt's cached model lacks its segment term: $(cat "$cache")"; fi
+awk -F'\t' -v OFS='\t' '$2 == "rrt" { NF = 4 } { print }' "$cache" >old.tsv && mv old.tsv "$cache"
+"$TRACKLAB" advise --profile bump --estimators rrt >/dev/null 2>old_profile.txt
+"$TRACKLAB" advise --volume cloud --density-scale 4 --size 2x2 --estimators rrt >/dev/null \
+    2>old_volume.txt
+if grep -q "ns per lookup (cache)" old_profile.txt && ! grep -q calibrating old_profile.txt &&
+    grep -q "cost model of rrt has no per-segment term" old_volume.txt &&
+    grep -q "ns per segment step (calibrated)" old_volume.txt &&
+    awk -F'\t' '$2 == "rrt" { found = NF == 5 && $5 != "-" } END { exit !found }' "$cache"
+then pass; else fail "an older cache line: $(cat old_profile.txt old_volume.txt "$cache")"; fi
 
 # RRT at fixed mubar: the best control is the mean of mu, ln 20 on the segment at T = 5%.
 "$TRACKLAB" advise --profile spike --transmittance 0.05 --estimators rrt --mubar 40 \

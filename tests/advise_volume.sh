@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # tracklab advise on volumes: one ray (--ray, a profile; --verify as for profiles) and the
-# image of a view (its rays' errors and costs summed; --verify renders the image). A given cost model keeps it off the device; the optimum of the
-# summed closed forms is at least as efficient as any fixed choice, and a ray's advice is
-# the advice for the same ray exported as a CSV profile.
+# image of a view (its rays' errors and costs summed; --verify renders the image). A given
+# cost model keeps it off the device; the optimum of the summed closed forms is at least as
+# efficient as any fixed choice, of parameters or of majorant grid and control, and a ray's
+# advice on one global majorant is the advice for the same ray exported as a CSV profile.
+# The segment walk's cost decides the grid: at 1 ns a step RRT takes a grid with a control,
+# at 0.1 ms one global majorant.
 #   advise_volume.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
 cd "$WORK" || exit 1
@@ -31,9 +34,47 @@ assert float(sys.argv[2]) >= e * (1 - 1e-9), (sys.argv[2], e)' fixed.json "$best
         pass || fail "the image's optimum $best is less efficient than $fixed: $(cat fixed.json)"
 done
 
-# One ray: the same advice as its exported profile.
+# The search over majorant grids, controls and scales: with 1 ns per segment step RRT's
+# best on the cloud's image is a grid with a control, at least as efficient as every fixed
+# grid and control (each with its scale searched), and as efficient as its own choice fixed.
+grid_model=(--volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1 --estimators rrt)
+"$TRACKLAB" advise -q "${grid_model[@]}" --json grids.json >/dev/null
+read -r best cells control < <(python3 -c 'import json, sys
+e = json.load(open(sys.argv[1]))["estimators"][0]
+p = e["parameters"]
+print(e["efficiency"], p["majorant_grid"], p["control"])' grids.json)
+if [ "${cells:-1}" -gt 1 ] && [ "$control" != none ] && [ "$control" != constant ]; then
+    pass
+else
+    fail "RRT's grid at 1 ns per segment step: $(cat grids.json)"
+fi
+for fixed in "1 none" "1 mean" "1 mid" "1 min" "4 none" "4 mean" "4 mid" "4 min" "16 none" \
+    "16 mean" "16 mid" "16 min" "64 none" "64 mean" "64 mid" "64 min" "$cells $control"; do
+    read -r n k <<<"$fixed"
+    "$TRACKLAB" advise -q "${grid_model[@]}" --majorant-grid "$n" --control "$k" \
+        --json fixed.json >/dev/null
+    python3 -c 'import json, sys
+e = json.load(open(sys.argv[1]))["estimators"][0]
+p, best = e["parameters"], float(sys.argv[2])
+assert (p["majorant_grid"], p["control"]) == (int(sys.argv[3]), sys.argv[4]), p
+assert best >= e["efficiency"] * (1 - 1e-9), (best, e["efficiency"])
+if sys.argv[5] == "chosen":
+    assert e["efficiency"] >= best * (1 - 1e-9), (best, e["efficiency"])' fixed.json "$best" \
+        "$n" "$k" "$([ "$fixed" = "$cells $control" ] && echo chosen)" &&
+        pass || fail "grid $n, control $k beats the search's $best: $(cat fixed.json)"
+done
+# A walk step dearer than any lookup: one global majorant for both estimators.
+"$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,100000 \
+    --estimators rrt,delta --json dear.json >/dev/null
+python3 -c 'import json, sys
+for e in json.load(open(sys.argv[1]))["estimators"]:
+    assert e["parameters"]["majorant_grid"] == 1 and e["segment_steps"] == 0, e' dear.json &&
+    pass || fail "a dear segment walk still chose a grid: $(cat dear.json)"
+
+# One ray on one global majorant: the same advice as its exported profile.
 "$TRACKLAB" profile --volume slab --view -y --ray 0.5,0.45 --density-scale 2 --out ray.csv -q
-"$TRACKLAB" advise -q --volume slab --view -y --ray 0.5,0.45 --density-scale 2 "${model[@]}" --csv a.csv
+"$TRACKLAB" advise -q --volume slab --view -y --ray 0.5,0.45 --density-scale 2 "${model[@]}" \
+    --majorant-grid 1 --csv a.csv
 "$TRACKLAB" advise -q --profile ray.csv --transmittance none "${model[@]}" --csv b.csv
 if [ -s a.csv ] && cmp -s <(grep -v '^#' a.csv | cut -d, -f1-8) <(grep -v '^#' b.csv | cut -d, -f1-8); then
     pass
@@ -42,8 +83,8 @@ else
 fi
 
 # --verify on a ray of a built-in volume, held as tests/advise.sh holds profiles
-# (tests/advise_verified.py).
-if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --ray 0.5,0.5 --cost-model 10,2 \
+# (tests/advise_verified.py); RRT and delta on their grids, the others on one majorant.
+if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --ray 0.5,0.5 --cost-model 10,2,1 \
     --estimators rrt,weighted-delta,next-flight,delta,ray-marching,jackknife --budget 65536 \
     --verify --json verify.json >verify.txt 2>err.txt &&
     python3 "$(dirname "$0")/advise_verified.py" verify.json
@@ -53,19 +94,57 @@ else
     fail "verify on a cloud ray: $(cat err.txt verify.txt)"
 fi
 
-# --verify on an image: the recommendation rendered on every ray, the figures summed as
-# the prediction sums them.
-if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2 \
-    --estimators rrt,delta,ray-marching --budget 65536 --verify --json image_verify.json \
+# --verify on an image: the recommendation rendered on every ray (RRT on the grid, control
+# and scale it chose, delta on a grid fixed here), the figures summed as the prediction
+# sums them.
+if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1 \
+    --estimators rrt,ray-marching --budget 65536 --verify --json image_verify.json \
     >image_verify.txt 2>err.txt &&
-    python3 "$(dirname "$0")/advise_verified.py" image_verify.json 3 &&
-    grep -q "image 4x4 (12 rays meet density, 4 miss it)" image_verify.txt
+    "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1 \
+        --estimators delta --majorant-grid 8 --budget 65536 --verify --json delta_verify.json \
+        >>image_verify.txt 2>>err.txt &&
+    python3 "$(dirname "$0")/advise_verified.py" image_verify.json 2 &&
+    python3 "$(dirname "$0")/advise_verified.py" delta_verify.json 1 &&
+    grep -q "image 4x4 (12 rays meet density, 4 miss it)" image_verify.txt &&
+    python3 -c 'import json, sys
+rrt = [e for e in json.load(open(sys.argv[1]))["estimators"] if e["estimator"] == "rrt"][0]
+delta = json.load(open(sys.argv[2]))["estimators"][0]
+assert rrt["parameters"]["majorant_grid"] > 1 and rrt["verify"]["statistical"], rrt
+assert delta["parameters"]["majorant_grid"] == 8, delta
+assert delta["parameters"]["majorant_scale"] == 1, delta' image_verify.json delta_verify.json
 then
     pass
 else
     fail "verify on a cloud image: $(cat err.txt image_verify.txt)"
 fi
 expect_status 2 "at most 1024 rays (32x32)" -- advise --volume cloud --size 64x64 --cost-model 10,2
+# The grid's options: one value each, within what the volume allows, and not beside the
+# parameter they set.
+bad=(advise --volume cloud --size 2x2 --cost-model 10,2,1 --estimators rrt,delta --json o.json)
+expect_status 2 "--majorant-grid '0' must be a whole number from 1" -- "${bad[@]}" --majorant-grid 0
+expect_status 2 "--majorant-grid '2,4' must be a whole number" -- "${bad[@]}" --majorant-grid 2,4
+expect_status 2 "--majorant-grid 66: give 1 to 65 cells per axis" -- "${bad[@]}" --majorant-grid 66
+expect_status 2 "--control 'average' must be one of none, mean, mid, min" -- \
+    "${bad[@]}" --control average
+expect_status 2 "--majorant-scale 0 must lie in (0, 1e6]" -- "${bad[@]}" --majorant-scale 0
+expect_status 2 "--majorant-scale 'big': 'big' is not a number" -- "${bad[@]}" --majorant-scale big
+expect_status 2 "--mubar and --majorant-scale both set mubar: give one of them" -- \
+    "${bad[@]}" --mubar 20 --majorant-scale 2
+expect_status 2 "--mu-c and --control both set mu_c: give one of them" -- \
+    "${bad[@]}" --mu-c 1 --control min
+expect_status 2 "which --mubar or --mu-c fixes for rrt, delta: drop one of them" -- \
+    "${bad[@]}" --mubar 20 --majorant-grid 8
+expect_status 2 "delta on majorant segments needs majorants that bound mu: give --majorant-scale 1" \
+    -- "${bad[@]}" --majorant-grid 8 --majorant-scale 0.5
+expect_status 2 "no estimator of --estimators takes a control (mu_c), which --control sets" -- \
+    advise --volume cloud --size 2x2 --cost-model 10,2,1 --estimators delta --control mean
+expect_status 2 "no estimator of --estimators runs on majorant segments" -- \
+    advise --volume cloud --size 2x2 --cost-model 10,2,1 --estimators ray-marching --majorant-grid 4
+expect_status 2 "and optionally per segment step, as '5,2' or '5,2,1'" -- \
+    "${bad[@]}" --cost-model 10,2,1,1
+expect_status 2 "per segment step >= 0" -- "${bad[@]}" --cost-model 10,2,-1
+expect_status 2 "--majorant-grid is an option of a volume's medium" -- \
+    advise --profile bump --cost-model 10,2,1 --majorant-grid 4
 expect_status 2 "none of the estimators has closed forms for an image" -- \
     advise --volume cloud --size 4x4 --cost-model 10,2 --estimators unbiased-ray-marching
 finish

@@ -3,6 +3,7 @@
 #ifndef TL_CLI_ADVISE_H
 #define TL_CLI_ADVISE_H
 
+#include "cli/arguments.h"
 #include "core/optimise.h"
 
 #include <stdio.h>
@@ -23,6 +24,14 @@ struct verification {
     int statistical; /* the prediction is trustworthy, so the z's mean something */
 };
 
+/* On a volume, for an estimator that runs on majorant segments: the majorant grid, control
+ * and majorant scale of the recommendation (cli/advise_grid.c). */
+struct grid_choice {
+    int cells;    /* cells per axis; 1: one global majorant, its mubar and mu_c constants */
+    int control;  /* enum control_kind; -1: mu_c searched as a constant (one cell) or none */
+    double scale; /* mubar over the grid's bound (one cell: the searched mubar's) */
+};
+
 struct advice {
     const struct estimator *estimator;
     unsigned sampling;
@@ -36,13 +45,39 @@ struct advice {
     double relative;         /* efficiency / the best one's */
     int verified;
     struct verification check;
+    int on_grid; /* a volume's medium and an estimator on segments: `choice` was searched */
+    struct grid_choice choice;
 };
 
 /* "trustworthy", "heavy tails", "exact", "unknown": from the predicted relsd of s^2. */
 const char *advice_trust(const struct advice *a);
 
-/* The parameters as "mubar=12.5 mu_c=3.1". */
+/* The parameters as "mubar=12.5 mu_c=3.1", after the grid's choice where it has one
+ * ("majorant grid 32, control mean, scale 1: "). */
 const char *advice_parameters(const struct advice *a);
+/* The choice's control: "none", "mean", "mid", "min", "constant" (one cell, mu_c searched)
+ * or "-" (the estimator takes none). */
+const char *advice_control(const struct advice *a);
+
+/* What the search over majorant grids works on: a volume's medium (an image's rays, or one
+ * ray) and what the options fix. */
+struct grid_search {
+    const struct parsed_args *args; /* the volume and view */
+    const struct profile *plain;    /* the medium's rays, without segments */
+    const double *points;           /* each one's point (u, v) in the view */
+    int count;
+    int cells[24], cell_count; /* the grids above one cell to search */
+    int control;               /* --control's kind, or -1: every kind is searched */
+    double scale;              /* --majorant-scale, or NaN: searched */
+    double bound;              /* one cell's majorant at scale 1, in the rays' units */
+};
+
+/* Each advice with on_grid set that the grids' closed forms predict more efficient than its
+ * own takes that grid, control and scale (every grid's rays are built once, for every
+ * estimator); the prediction's mubar and mu_c become the rays' mean majorant and control
+ * optical depths. */
+void advise_grids(const struct grid_search *g, struct advice **advice, int count,
+                  const struct budget *b);
 
 struct advise_report {
     const char *profile;

@@ -1,4 +1,5 @@
 #include "cli/advise.h"
+#include "cli/volume_request.h"
 
 #include "core/fail.h"
 #include "core/text.h"
@@ -22,11 +23,24 @@ const char *advice_trust(const struct advice *a)
     return p->relsd_variance < TRUST_RELSD ? "trustworthy" : "heavy tails";
 }
 
+const char *advice_control(const struct advice *a)
+{
+    if (estimator_param_index(a->estimator, "mu_c") < 0)
+        return "-";
+    return a->choice.control >= 0 ? control_kind_name((enum control_kind)a->choice.control)
+                                  : "constant";
+}
+
 const char *advice_parameters(const struct advice *a)
 {
     static char text[256];
     text[0] = '\0';
     const struct estimator *e = a->estimator;
+    if (a->on_grid && a->choice.cells > 1) /* the segments set mubar and mu_c */
+        snprintf(text, sizeof text, "grid %d, control %s, scale %.4g: ", a->choice.cells,
+                 advice_control(a), a->choice.scale);
+    else if (a->on_grid)
+        snprintf(text, sizeof text, "grid 1: ");
     for (int i = 0; i < e->param_count; i++) {
         char value[32];
         snprintf(value, sizeof value, "%.6g", a->prediction.params[i]);
@@ -51,23 +65,35 @@ void advise_print_table(FILE *out, const struct advise_report *r)
     fprintf(out, "advice for %s at T = %g, budget %s per estimator%s%s\n", r->profile,
             r->transmittance, budget_text(r->budget), r->device ? ", on " : "",
             r->device ? r->device : "");
-    fprintf(out, "%-4s %-21s %-34s %10s %10s %10s %8s %9s %10s %8s %10s %-11s %s\n", "rank",
-            "estimator", "parameters", "variance", "bias", "MSE", "lookups", "ns/sample",
-            "efficiency", "relative", "relsd(s2)", "trust", "source");
+    int width = 34, grids = 0;
+    for (int i = 0; i < r->count; i++) {
+        width = (int)fmax(width, (double)strlen(advice_parameters(&r->advice[i])));
+        grids |= r->advice[i].on_grid;
+    }
+    fprintf(out, "%-4s %-21s %-*s %10s %10s %10s %8s %9s %9s %10s %8s %10s %-11s %s\n", "rank",
+            "estimator", width, "parameters", "variance", "bias", "MSE", "lookups", "segments",
+            "ns/sample", "efficiency", "relative", "relsd(s2)", "trust", "source");
     for (int i = 0; i < r->count; i++) {
         const struct advice *a = &r->advice[i];
         const struct prediction *p = &a->prediction;
-        fprintf(
-            out,
-            "%-4d %-21s %-34s %10.3g %10.3g %10.3g %8.3g %9.3g %10.3g %8.3g %10.3g %-11s %s%s\n",
-            i + 1, a->estimator->name, advice_parameters(a), p->variance, p->bias, p->mse,
-            p->lookups, 1e9 * p->seconds_per_sample, p->efficiency, a->relative, p->relsd_variance,
-            advice_trust(a), a->source, a->at_bound ? ", at the search's edge" : "");
+        fprintf(out,
+                "%-4d %-21s %-*s %10.3g %10.3g %10.3g %8.3g %9.3g %9.3g %10.3g %8.3g %10.3g %-11s "
+                "%s%s\n",
+                i + 1, a->estimator->name, width, advice_parameters(a), p->variance, p->bias,
+                p->mse, p->lookups, p->segment_steps, 1e9 * p->seconds_per_sample, p->efficiency,
+                a->relative, p->relsd_variance, advice_trust(a), a->source,
+                a->at_bound ? ", at the search's edge" : "");
     }
     fputs("efficiency = 1 / ((variance + N bias^2) x seconds per sample), N the budget's samples; "
-          "MSE = that error / N;\nrelsd(s2): predicted relative sd of the sample variance at the "
-          "budget (trustworthy below 0.1)\n",
+          "MSE = that error / N;\nsegments: steps of the walk through majorant segments; "
+          "relsd(s2): predicted relative sd of the sample variance at the budget (trustworthy "
+          "below 0.1)\n",
           out);
+    if (grids)
+        fputs("grid N, control, scale S: majorant grid of N^3 cells, each segment's control and "
+              "majorant S times its cell's bound\n(mubar and mu_c then the rays' mean optical "
+              "depths of them); grid 1: one global majorant, mubar and mu_c the constants\n",
+              out);
     if (r->ranking_holds < 0)
         return;
     fprintf(out,
@@ -120,6 +146,11 @@ void advise_write_json(const char *path, const struct advise_report *r)
         json_object(&json, "parameters");
         for (int k = 0; k < a->estimator->param_count; k++)
             json_real(&json, a->estimator->params[k].name, p->params[k]);
+        if (a->on_grid) {
+            json_integer(&json, "majorant_grid", a->choice.cells);
+            json_string(&json, "control", advice_control(a));
+            json_real(&json, "majorant_scale", a->choice.scale);
+        }
         json_close(&json);
         json_integer(&json, "rank", i + 1);
         json_string(&json, "source", a->source);
@@ -130,6 +161,7 @@ void advise_write_json(const char *path, const struct advise_report *r)
         json_real(&json, "error", p->error);
         json_real(&json, "mse", p->mse);
         json_real(&json, "lookups", p->lookups);
+        json_real(&json, "segment_steps", p->segment_steps);
         json_real(&json, "seconds_per_sample", p->seconds_per_sample);
         json_real(&json, "samples", p->samples);
         json_real(&json, "efficiency", p->efficiency);
@@ -139,6 +171,7 @@ void advise_write_json(const char *path, const struct advise_report *r)
         json_object(&json, "cost_model");
         json_real(&json, "seconds_per_sample", a->cost.per_sample);
         json_real(&json, "seconds_per_lookup", a->cost.per_lookup);
+        json_real(&json, "seconds_per_segment_step", a->cost.per_segment);
         json_string(&json, "source", a->cost_source);
         json_close(&json);
         if (a->verified) {
@@ -214,7 +247,8 @@ void advise_write_csv(const char *path, const struct advise_report *r)
     for (int i = 0; i < columns; i++)
         fprintf(f, ",%s", names[i]);
     fputs(",variance,bias,error,mse,lookups,seconds_per_sample,samples,efficiency,"
-          "relative_efficiency,relsd_variance,trust",
+          "relative_efficiency,relsd_variance,trust,majorant_grid,control,majorant_scale,"
+          "segment_steps,cost_per_sample,cost_per_lookup,cost_per_segment_step",
           f);
     if (r->ranking_holds >= 0)
         fputs(",verify_samples,verify_error,verify_error_se,verify_lookups,verify_lookups_se,"
@@ -238,6 +272,16 @@ void advise_write_csv(const char *path, const struct advise_report *r)
         for (size_t k = 0; k < sizeof values / sizeof values[0]; k++)
             csv_number(f, values[k]);
         fprintf(f, ",%s", advice_trust(a));
+        if (a->on_grid) {
+            fprintf(f, ",%d,%s", a->choice.cells, advice_control(a));
+            csv_number(f, a->choice.scale);
+        } else {
+            fputs(",,,", f);
+        }
+        double costs[] = {p->segment_steps, a->cost.per_sample, a->cost.per_lookup,
+                          a->cost.per_segment};
+        for (size_t k = 0; k < sizeof costs / sizeof costs[0]; k++)
+            csv_number(f, costs[k]);
         if (r->ranking_holds >= 0) {
             const struct verification *v = &a->check;
             double checked[] = {v->samples,    v->error,        v->error_se,

@@ -40,11 +40,16 @@ struct job {
     struct parsed_args args; /* the command's options, its parameters taken out */
     struct run_request request;
     double fixed[ESTIMATOR_MAX_PARAMS]; /* NaN: searched */
+    int grids;                          /* searched on majorant grids of N > 1 cells */
     struct advice advice;
 };
 
 static struct job jobs[64];
 static int job_count;
+/* On a volume: the search over majorant grids (cli/advise_grid.c), when grid_on; grid_fixed
+ * where --majorant-grid gives one of N > 1 cells. */
+static struct grid_search grid;
+static int grid_on, grid_fixed;
 static FILE *report;
 static int quiet;
 
@@ -74,25 +79,39 @@ static struct budget parse_budget(const char *text)
     return b;
 }
 
-/* --cost-model NS,NS */
+/* --cost-model NS,NS[,NS]: per sample, per lookup and per step of the segment walk (NaN
+ * where not given: the caller decides what that means). */
 static int parse_cost_model(const char *text, struct cost_model *out)
 {
     if (!text)
         return 0;
-    const char *comma = strchr(text, ',');
-    char first[64];
-    if (!comma || comma - text >= (long)sizeof first)
-        tl_usage_error("--cost-model '%s': give nanoseconds per sample and per lookup, as "
-                       "'5,2'",
+    double ns[3] = {0.0, 0.0, NAN};
+    int count = 0;
+    const char *at = text;
+    for (; count < 3; count++) {
+        size_t length = strcspn(at, ",");
+        char word[64];
+        if (length == 0 || length >= sizeof word)
+            break;
+        snprintf(word, sizeof word, "%.*s", (int)length, at);
+        ns[count] = parse_real("--cost-model", word);
+        at += length;
+        if (*at != ',') {
+            count++;
+            break;
+        }
+        at++;
+    }
+    if (count < 2 || *at)
+        tl_usage_error("--cost-model '%s': give nanoseconds per sample and per lookup, and "
+                       "optionally per segment step, as '5,2' or '5,2,1'",
                        text_quoted(text));
-    snprintf(first, sizeof first, "%.*s", (int)(comma - text), text);
-    double ns_sample = parse_real("--cost-model", first),
-           ns_lookup = parse_real("--cost-model", comma + 1);
-    if (!(ns_sample >= 0.0) || !(ns_lookup > 0.0) || !isfinite(ns_sample) || !isfinite(ns_lookup))
-        tl_usage_error("--cost-model '%s': nanoseconds per sample must be >= 0 and per lookup "
-                       "> 0",
+    if (!(ns[0] >= 0.0) || !(ns[1] > 0.0) || !isfinite(ns[0]) || !isfinite(ns[1]) ||
+        (count == 3 && !(ns[2] >= 0.0 && isfinite(ns[2]))))
+        tl_usage_error("--cost-model '%s': nanoseconds per sample must be >= 0, per lookup > 0 "
+                       "and per segment step >= 0",
                        text_quoted(text));
-    *out = (struct cost_model){1e-9 * ns_sample, 1e-9 * ns_lookup, NAN};
+    *out = (struct cost_model){1e-9 * ns[0], 1e-9 * ns[1], 1e-9 * ns[2]};
     return 1;
 }
 
@@ -142,6 +161,9 @@ static void build_job(struct job *j, const struct parsed_args *all, const struct
     int options = option_table(&table);
     for (int i = OPT_FIXED_COUNT; i < options; i++)
         j->args.value[i] = NULL;
+    /* The grid's options are advise's to choose; runs that need them set them. */
+    j->args.value[OPT_MAJORANT_GRID] = j->args.value[OPT_CONTROL] = NULL;
+    j->args.value[OPT_MAJORANT_SCALE] = NULL;
     for (int i = 0; i < ESTIMATOR_MAX_PARAMS; i++)
         j->fixed[i] = NAN;
     struct run_defaults defaults = {e->name, NULL, 0.25, PILOT_SAMPLES, 0, 0};
@@ -217,29 +239,116 @@ static struct cost_model calibrate(const struct job *j, const struct cl_target *
     return c;
 }
 
+/* An image of a built-in volume (the same voxels on every machine): the cloud at density
+ * scale 4, 16x16 rays, 2^22 samples or so, on a majorant grid of `cells` (the mean control
+ * where the estimator takes one). Its kernel seconds, lookups, and the segment steps its
+ * closed forms expect (core/segments.h), of the rays that run. */
+struct image_timing {
+    double seconds, lookups, steps;
+};
+
+static struct image_timing time_calibration_image(const struct job *j, const char *cells,
+                                                  const struct cl_target *target)
+{
+    const struct estimator *e = j->e;
+    struct parsed_args a = j->args;
+    a.value[OPT_PROFILE] = a.value[OPT_RAY] = a.value[OPT_TRANSMITTANCE] = NULL;
+    a.value[OPT_VOLUME] = "cloud";
+    a.value[OPT_VIEW] = "+z";
+    a.value[OPT_DENSITY_SCALE] = "4";
+    a.value[OPT_SIZE] = "16x16";
+    a.value[OPT_MAJORANT_GRID] = cells;
+    a.value[OPT_CONTROL] = estimator_param_index(e, "mu_c") >= 0 ? "mean" : NULL;
+    a.value[OPT_SAMPLES] = "16384";
+    struct run_defaults defaults = {e->name, NULL, 0.0, 16384, 0, 0};
+    struct image_measurement m;
+    image_measure(&m, &a, &defaults, target, CALIBRATION_REPEAT);
+    double n = (double)m.request.run.samples;
+    struct image_timing t = {m.timing.seconds, m.timing.lookups, 0.0};
+    for (int i = 0; i < m.setup.count; i++) {
+        const struct config_setup *c = &m.setup.configs[i];
+        if (!c->empty) /* empty rays are not run */
+            t.steps +=
+                n * estimator_segment_steps(e, &c->context, c->params, m.request.run.sampling);
+    }
+    image_measurement_free(&m);
+    return t;
+}
+
+/* The per-segment term, for an estimator that runs on segments: the calibration image on a
+ * grid of 32^3 cells, whose walk crosses some 32 segments per sample and looks up mu less
+ * than once, against the same image on one cell. Their difference in time beyond c1 x
+ * their difference in lookups, over the segment steps, is the walk's: the image's own
+ * per-sample cost (measured here at 4 times bump's: many rays, tables of knots) cancels,
+ * where a remainder after bump's c0 would put it on the segments. */
+static double calibrate_segments(const struct job *j, const struct cost_model *c,
+                                 const struct cl_target *target)
+{
+    struct image_timing one = time_calibration_image(j, "1", target);
+    struct image_timing fine = time_calibration_image(j, "32", target);
+    double per_segment =
+        (fine.seconds - one.seconds - c->per_lookup * (fine.lookups - one.lookups)) / fine.steps;
+    if (!(per_segment > 0.0) || !isfinite(per_segment)) {
+        /* Timing noise swamped the walk's time. */
+        fprintf(stderr,
+                "tracklab: warning: %s's segment walk measured no time beyond its lookups "
+                "(%.3g ns per segment step); taking nothing per segment step\n",
+                j->e->name, 1e9 * per_segment);
+        per_segment = 0.0;
+    }
+    return per_segment;
+}
+
+/* The model printed: "48.3 ns per sample + 2.29 ns per lookup + 1.06 ns per segment step". */
+static const char *cost_text(const struct cost_model *c)
+{
+    static char text[160];
+    snprintf(text, sizeof text, "%.3g ns per sample + %.3g ns per lookup", 1e9 * c->per_sample,
+             1e9 * c->per_lookup);
+    if (!isnan(c->per_segment))
+        snprintf(text + strlen(text), sizeof text - strlen(text), " + %.3g ns per segment step",
+                 1e9 * c->per_segment);
+    return text;
+}
+
+/* segments: the advice walks segments (an estimator on them, a volume's medium), so the
+ * model needs its per-segment term; a cached model without one (kept by an older build) is
+ * measured again whole. */
 static void choose_cost_model(struct job *j, const struct cost_model *given,
-                              const struct cl_target *target, int recalibrate)
+                              const struct cl_target *target, int recalibrate, int segments)
 {
     struct advice *a = &j->advice;
     if (given) {
         a->cost = *given;
         a->cost_source = "--cost-model";
+        if (segments && isnan(a->cost.per_segment))
+            a->cost.per_segment = 0.0; /* the caller said so once */
         return;
     }
     const char *key = cost_cache_device_key(target);
-    if (!recalibrate && cost_cache_find(key, j->e->name, &a->cost)) {
+    int cached = !recalibrate && cost_cache_find(key, j->e->name, &a->cost);
+    if (cached && j->e->segments && isnan(a->cost.per_segment) && segments) {
+        if (!quiet)
+            fprintf(stderr,
+                    "tracklab: the cached cost model of %s has no per-segment term (an older "
+                    "cache): measuring it again\n",
+                    j->e->name);
+        cached = 0;
+    }
+    if (cached) {
         a->cost_source = "cache";
     } else {
         if (!quiet)
             fprintf(stderr, "tracklab: calibrating the cost model of %s on %s\n", j->e->name,
                     target->name);
         a->cost = calibrate(j, target);
+        if (j->e->segments)
+            a->cost.per_segment = calibrate_segments(j, &a->cost, target);
         a->cost_source = "calibrated";
         cost_cache_store(key, j->e->name, &a->cost);
     }
     if (!quiet)
-        fprintf(stderr, "tracklab: %s: %.3g ns per sample + %.3g ns per lookup (%s)\n", j->e->name,
-                1e9 * a->cost.per_sample, 1e9 * a->cost.per_lookup, a->cost_source);
+        fprintf(stderr, "tracklab: %s: %s (%s)\n", j->e->name, cost_text(&a->cost), a->cost_source);
 }
 
 static int is_at_bound(const struct job *j, const struct advise_medium *m)
@@ -331,6 +440,10 @@ static void advise_job(struct job *j, const struct advise_medium *m, const struc
     } else {
         pilot(j, target, b);
     }
+    if (a->on_grid) /* one global majorant: mubar and mu_c the constants searched (or fixed) */
+        a->choice =
+            (struct grid_choice){1, estimator_param_index(j->e, "mu_c") >= 0 ? grid.control : -1,
+                                 a->prediction.params[0] / grid.bound};
     a->exact = prediction_exact(&a->prediction, m);
 }
 
@@ -347,11 +460,30 @@ static double smallest_seconds(const struct budget *b)
     return need;
 }
 
+/* The majorant grids, controls and scales, for the jobs on them. */
+static void advise_on_grids(const struct advise_medium *m, const struct budget *b)
+{
+    if (!grid_on)
+        return;
+    struct advice *list[64];
+    int count = 0;
+    for (int k = 0; k < job_count; k++)
+        if (jobs[k].grids) {
+            list[count++] = &jobs[k].advice;
+            if (grid_fixed) /* --majorant-grid N > 1: one global majorant is not a choice */
+                jobs[k].advice.prediction.efficiency = NAN;
+        }
+    advise_grids(&grid, list, count, b);
+    for (int k = 0; k < job_count; k++)
+        jobs[k].advice.exact = prediction_exact(&jobs[k].advice.prediction, m);
+}
+
 static void advise_all(const struct advise_medium *m, struct budget *b,
                        const struct cl_target *target)
 {
     for (int k = 0; k < job_count; k++)
         advise_job(&jobs[k], m, b, target);
+    advise_on_grids(m, b);
     double need = smallest_seconds(b);
     if (need == 0.0)
         return;
@@ -364,6 +496,7 @@ static void advise_all(const struct advise_medium *m, struct budget *b,
         for (int k = 0; k < job_count; k++)
             if (!strcmp(jobs[k].advice.source, "closed forms"))
                 advise_job(&jobs[k], m, &trial, target);
+        advise_on_grids(m, &trial);
         need = smallest_seconds(&trial);
     }
     tl_usage_error("--budget %gs is too small to measure anything: an estimator gets fewer than "
@@ -406,6 +539,18 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
     uint64_t samples = (uint64_t)fmax(p->samples, 2.0);
     int copies = (int)fmax(fmin(VERIFY_COPIES, floor(p->samples / MIN_SAMPLES)), 1.0);
     struct run_definition run = copies_run(j, p->params, copies, samples / (uint64_t)copies);
+    struct estimator_context ctx = context_of(j);
+    /* On a grid, the ray's segments (its parameters their depths, as predicted). */
+    struct grid_rays rays = {0};
+    const struct grid_choice *choice = &j->advice.choice;
+    if (j->advice.on_grid && choice->cells > 1) {
+        volume_request_grid_rays(grid.args, choice->cells, grid.plain, grid.points, 1, &rays);
+        grid_rays_set(&rays,
+                      choice->control >= 0 ? (enum control_kind)choice->control : CONTROL_NONE,
+                      choice->scale);
+        run.profile = rays.rays[0];
+        ctx.profile = &rays.rays[0];
+    }
     struct moments *stats = malloc((size_t)copies * sizeof *stats), m;
     if (!stats)
         tl_runtime_error("out of memory");
@@ -414,7 +559,6 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
     for (int i = 1; i < copies; i++)
         moments_merge(&m, &stats[i]);
     free(stats);
-    struct estimator_context ctx = context_of(j);
     double n = (double)(m.count + m.nonfinite + m.truncated);
     int statistical = !strcmp(advice_trust(&j->advice), "trustworthy");
     double relsd = statistical ? p->relsd_variance : result_relsd_variance(&m);
@@ -442,6 +586,8 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
         out->variance_se * out->variance_se +
         (j->e->unbiased ? 0.0
                         : 4.0 * n * bias * bias * sd_variance + 2.0 * sd_variance * sd_variance));
+    if (rays.count)
+        grid_rays_free(&rays);
 }
 
 /* The recommendation rendered on the image itself, every ray at the budget's samples, its
@@ -453,11 +599,26 @@ static void measure_image(struct job *j, const struct image *im, const struct cl
 {
     const struct prediction *p = &j->advice.prediction;
     const struct estimator *e = j->e;
+    const struct grid_choice *choice = &j->advice.choice;
     struct parsed_args a = j->args;
-    char values[ESTIMATOR_MAX_PARAMS][32], samples[32];
+    char values[ESTIMATOR_MAX_PARAMS][32], samples[32], cells[16], scale[32];
+    /* On a grid the segments set mubar and mu_c: the image run gets the grid, control and
+     * scale instead, as a render of the recommendation would. */
+    int segmented = j->advice.on_grid && choice->cells > 1;
     for (int i = 0; i < e->param_count; i++) {
+        const char *name = e->params[i].name;
+        if (segmented && (i == 0 || strcmp(name, "mu_c") == 0))
+            continue;
         snprintf(values[i], sizeof values[i], "%.17g", p->params[i]);
-        a.value[option_for_param(e->params[i].name)] = values[i];
+        a.value[option_for_param(name)] = values[i];
+    }
+    if (segmented) {
+        snprintf(cells, sizeof cells, "%d", choice->cells);
+        snprintf(scale, sizeof scale, "%.17g", choice->scale);
+        a.value[OPT_MAJORANT_GRID] = cells;
+        a.value[OPT_MAJORANT_SCALE] = scale;
+        a.value[OPT_CONTROL] =
+            choice->control >= 0 ? control_kind_name((enum control_kind)choice->control) : NULL;
     }
     snprintf(samples, sizeof samples, "%.0f", fmax(p->samples, 2.0));
     a.value[OPT_SAMPLES] = samples;
@@ -633,6 +794,167 @@ static void image_free(struct image *im)
     free(im->rays);
 }
 
+/* "rrt, delta": the jobs' estimators for which `test` holds. */
+static const char *job_names(int (*test)(const struct job *))
+{
+    static char names[512];
+    names[0] = '\0';
+    for (int k = 0; k < job_count; k++)
+        if (test(&jobs[k]))
+            snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+                     names[0] ? ", " : "", jobs[k].e->name);
+    return names;
+}
+
+/* "rrt, delta": the registry's estimators that run on segments. */
+static const char *segment_estimators(void)
+{
+    static char names[256];
+    names[0] = '\0';
+    for (int i = 0; i < estimator_count(); i++)
+        if (estimator_at(i)->segments)
+            snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+                     names[0] ? ", " : "", estimator_at(i)->name);
+    return names;
+}
+
+static int lacks_segments(const struct job *j)
+{
+    return !j->e->segments;
+}
+
+/* An estimator on segments held to one global majorant by --mubar or --mu-c: a constant
+ * that the segments would set. */
+static int held_by_constants(const struct job *j)
+{
+    int mubar = estimator_param_index(j->e, "mubar"), mu_c = estimator_param_index(j->e, "mu_c");
+    return j->e->segments && ((mubar >= 0 && !isnan(j->fixed[mubar]) && isnan(grid.scale)) ||
+                              (mu_c >= 0 && !isnan(j->fixed[mu_c]) && grid.control < 0));
+}
+
+/* A biased estimator on segments held to one global majorant by --majorant-scale below 1:
+ * on segments it needs majorants that bound mu. */
+static int held_by_scale(const struct job *j)
+{
+    return j->e->segments && !j->e->unbiased && grid.scale < 1.0;
+}
+
+static int kept_off_grids(const struct job *j)
+{
+    return held_by_constants(j) || held_by_scale(j);
+}
+
+/* A parameter option and the grid option that sets the same parameter. */
+static void refuse_both(const struct parsed_args *args, const char *param, int option)
+{
+    int p = option_for_param(param);
+    if (p >= 0 && args->value[p] && args->value[option])
+        tl_usage_error("%s and %s both set %s: give one of them", option_name(p),
+                       option_name(option), param);
+}
+
+/* At one global majorant --control gives mu_c and --majorant-scale mubar to every job that
+ * takes them (as an image run does); on finer grids they fix the segments' choice. Returns
+ * whether any job takes the option's parameter. */
+static int fix_at_one_cell(const char *param, double value)
+{
+    int used = 0;
+    for (int k = 0; k < job_count; k++) {
+        int p = estimator_param_index(jobs[k].e, param);
+        if (p >= 0 && isnan(jobs[k].fixed[p]))
+            jobs[k].fixed[p] = value;
+        used |= p >= 0;
+    }
+    return used;
+}
+
+/* On a volume: the grids to search (1, 2, 4, ... up to the finest the volume allows, or
+ * --majorant-grid's), what --control and --majorant-scale fix, and which jobs are searched
+ * on grids above one cell. The medium's rays: plain, each through its point of the view. */
+static void take_grid_options(const struct parsed_args *args, const struct profile *plain,
+                              const double *points, int count)
+{
+    const char *cells = args->value[OPT_MAJORANT_GRID], *kind = args->value[OPT_CONTROL];
+    const char *scale = args->value[OPT_MAJORANT_SCALE];
+    grid = (struct grid_search){.args = args,
+                                .plain = plain,
+                                .points = points,
+                                .count = count,
+                                .control = kind ? (int)parse_control_kind(kind) : -1,
+                                .scale = scale ? parse_majorant_scale(scale) : NAN};
+    int fixed = cells ? parse_majorant_grid(cells) : 0, finest = volume_request_finest_grid(args);
+    if (fixed > finest)
+        tl_usage_error("--majorant-grid %d: give 1 to %d cells per axis (one voxel per cell at "
+                       "most along the volume's shortest axis)",
+                       fixed, finest);
+    refuse_both(args, "mubar", OPT_MAJORANT_SCALE);
+    refuse_both(args, "mu_c", OPT_CONTROL);
+    double control = 0.0; /* the rays' units; a --ray's transmittance scales them */
+    volume_request_global(args, grid.control >= 0 ? (enum control_kind)grid.control : CONTROL_NONE,
+                          1.0, &grid.bound, &control);
+    grid.bound *= plain[0].scale;
+    if (kind && !fix_at_one_cell("mu_c", control * plain[0].scale))
+        tl_usage_error("no estimator of --estimators takes a control (mu_c), which --control "
+                       "sets: drop it or add one that does");
+    if (scale && !fix_at_one_cell("mubar", grid.scale * grid.bound))
+        tl_usage_error("no estimator of --estimators takes mubar, which --majorant-scale sets: "
+                       "drop it or add one that does");
+    for (int n = 2; !fixed && n <= finest && grid.cell_count < 24; n *= 2)
+        grid.cells[grid.cell_count++] = n;
+    if (fixed > 1)
+        grid.cells[grid.cell_count++] = fixed;
+    grid_fixed = fixed > 1;
+    for (int k = 0; k < job_count; k++)
+        jobs[k].advice.on_grid = jobs[k].e->segments;
+    for (int k = 0; k < job_count; k++)
+        jobs[k].grids = jobs[k].advice.on_grid && grid.cell_count && !kept_off_grids(&jobs[k]);
+    grid_on = grid.cell_count > 0;
+    if (grid_fixed && job_names(held_by_constants)[0])
+        tl_usage_error("--majorant-grid %d: on a grid the segments set mubar and mu_c, which "
+                       "--mubar or --mu-c fixes for %s: drop one of them",
+                       fixed, job_names(held_by_constants));
+    if (grid_fixed && job_names(held_by_scale)[0])
+        tl_usage_error("--majorant-grid %d: %s on majorant segments needs majorants that bound "
+                       "mu: give --majorant-scale 1 or more",
+                       fixed, job_names(held_by_scale));
+    int segments = 0;
+    for (int k = 0; k < job_count; k++)
+        segments |= jobs[k].e->segments;
+    if (grid_fixed && !segments)
+        tl_usage_error("--majorant-grid %d: no estimator of --estimators runs on majorant "
+                       "segments; drop it or add one that does (%s)",
+                       fixed, segment_estimators());
+}
+
+/* What the grid search leaves out, and a given cost model without the segments' term. */
+static void note_grids(const struct cost_model *given)
+{
+    if (!grid_on || quiet)
+        return;
+    const char *off = job_names(lacks_segments);
+    if (off[0])
+        fprintf(stderr,
+                "tracklab: %s do%s not run on majorant segments: advised on one global "
+                "majorant\n",
+                off, strchr(off, ',') ? "" : "es");
+    if (job_names(held_by_constants)[0])
+        fprintf(stderr,
+                "tracklab: %s: one global majorant only, whose constant --mubar or --mu-c "
+                "fixes\n",
+                job_names(held_by_constants));
+    if (job_names(held_by_scale)[0])
+        fprintf(stderr,
+                "tracklab: %s: one global majorant only, since on segments it needs "
+                "--majorant-scale 1 or more\n",
+                job_names(held_by_scale));
+    int segments = 0;
+    for (int k = 0; k < job_count; k++)
+        segments |= jobs[k].grids;
+    if (segments && given && isnan(given->per_segment))
+        fprintf(stderr, "tracklab: --cost-model gives no nanoseconds per segment step: the "
+                        "walk through the majorant grids is charged nothing (give NS,NS,NS)\n");
+}
+
 int command_advise(int argc, char **argv)
 {
     struct parsed_args args;
@@ -646,16 +968,25 @@ int command_advise(int argc, char **argv)
     struct cost_model given;
     int has_given = parse_cost_model(args.value[OPT_COST_MODEL], &given);
     struct image image = {0};
-    if (volume_requested(&args) && !args.value[OPT_RAY])
+    int volume = volume_requested(&args);
+    double point[2];
+    volume_request_ray_point(&args, point); /* before take_image sets --ray to its densest */
+    if (volume && !args.value[OPT_RAY])
         take_image(&args, &image, chosen, &job_count);
     for (int k = 0; k < job_count; k++)
         build_job(&jobs[k], &args, chosen[k]);
     take_fixed_params(&args);
+    struct profile ray = jobs[0].request.run.profile; /* a --ray's medium (jobs get sorted) */
+    if (volume && image.count)
+        take_grid_options(&args, image.profiles, image.points, image.count);
+    else if (volume)
+        take_grid_options(&args, &ray, point, 1);
     const char *json = args.value[OPT_JSON], *csv = args.value[OPT_CSV];
     if (json)
         output_plan("--json", json, FORMAT_JSON);
     if (csv)
         output_plan("--csv", csv, FORMAT_CSV);
+    note_grids(has_given ? &given : NULL);
     report = (json && !strcmp(json, "-")) || (csv && !strcmp(csv, "-")) ? stderr : stdout;
 
     struct estimator_context ctx = context_of(&jobs[0]);
@@ -670,7 +1001,7 @@ int command_advise(int argc, char **argv)
         cl_choose_device(jobs[0].request.device_spec, &target);
     for (int k = 0; k < job_count; k++)
         choose_cost_model(&jobs[k], has_given ? &given : NULL, &target,
-                          args.value[OPT_RECALIBRATE] != NULL);
+                          args.value[OPT_RECALIBRATE] != NULL, jobs[k].grids);
     advise_all(&medium, &budget, &target);
 
     qsort(jobs, (size_t)job_count, sizeof jobs[0], compare_advice);

@@ -51,7 +51,10 @@ static const struct command_spec commands[COMMAND_COUNT] = {
                     "efficiency 1 / (error x seconds per sample) from its closed forms (else a\n"
                     "short pilot run) and the device's cost model (calibrated once per device\n"
                     "and estimator, then cached); biased estimators count their bias at the\n"
-                    "budget. A single value of a parameter option fixes that parameter.\n"
+                    "budget. A single value of a parameter option fixes that parameter. On a\n"
+                    "volume, the estimators that run on majorant segments also get the grid\n"
+                    "resolution, the control and the majorant scale searched, the cost model\n"
+                    "charging each step of the walk through the segments.\n"
                     "--verify renders every recommendation at the budget and compares."},
     [CMD_VOLUMES] = {"volumes", "[FILE[:GRID]|NAME] | make NAME --out FILE.vdb",
                      "list a volume file's grids or the built-in volumes; write a built-in as .vdb",
@@ -212,16 +215,17 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_MAJORANT_GRID, "--majorant-grid", 0, "N",
      "an image run's majorant grid: N cells per axis over the volume, each bounding mu\n"
-     "in it (default and, so far, only 1: one global majorant)",
-     ON(CMD_RENDER) | ON(CMD_SWEEP), NULL},
+     "in it (default 1: one global majorant; N > 1 for estimators on segments); advise\n"
+     "on a volume searches 1, 2, 4, ... up to the finest, and N fixes it",
+     ON(CMD_RENDER) | ON(CMD_SWEEP) | ON(CMD_ADVISE), NULL},
     {OPT_MAJORANT_SCALE, "--majorant-scale", 0, "S",
      "an image run's mubar: S times the majorant grid's bound (default 1; below 1 it\n"
-     "bounds no longer, where the estimator allows that)",
-     ON(CMD_RENDER) | ON(CMD_SWEEP), NULL},
+     "bounds no longer, where the estimator allows that); advise searches it, S fixes it",
+     ON(CMD_RENDER) | ON(CMD_SWEEP) | ON(CMD_ADVISE), NULL},
     {OPT_CONTROL, "--control", 0, "none|mean|mid|min",
      "an image run's mu_c from the majorant grid's cell: 0, the mean of mu, (min + max)\n"
-     "/ 2 or the minorant (default mean)",
-     ON(CMD_RENDER) | ON(CMD_SWEEP), NULL},
+     "/ 2 or the minorant (default mean); advise searches it, a kind fixes it",
+     ON(CMD_RENDER) | ON(CMD_SWEEP) | ON(CMD_ADVISE), NULL},
     {OPT_CEILING, "--ceiling", 0, NULL,
      "time only the ceiling kernel (a lookup's irreducible work, every lane busy) and\n"
      "print its lookups/s; every bench prints it beside the estimator's kernel",
@@ -246,9 +250,10 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
     {OPT_RECALIBRATE, "--recalibrate", 0, NULL,
      "measure the device's cost models again instead of taking them from the cache", ON(CMD_ADVISE),
      NULL},
-    {OPT_COST_MODEL, "--cost-model", 0, "NS,NS",
-     "nanoseconds per sample and per lookup for every estimator (e.g. from 'tracklab\n"
-     "bench' elsewhere) instead of the device's calibrated ones",
+    {OPT_COST_MODEL, "--cost-model", 0, "NS,NS[,NS]",
+     "nanoseconds per sample, per lookup and (on majorant segments) per step of the\n"
+     "walk through them, for every estimator (e.g. from 'tracklab bench' elsewhere;\n"
+     "without the third, segments cost nothing) instead of the device's calibrated ones",
      ON(CMD_ADVISE), NULL},
 };
 
