@@ -96,21 +96,28 @@ static double rrt_segment_steps(const struct estimator_context *ctx, const doubl
                                            : segment_steps_through(ctx->profile);
 }
 
-/* The largest |1 - (mu - mu_c) / mubar| (at mu_min or mu_max). */
-static double rrt_largest_factor(const struct profile *p, double mubar, double mu_c)
+/* The largest |1 - (mu - mu_c) / mubar| for mu in [lo, hi] (at one of its ends). */
+static double rrt_largest_factor(double lo, double hi, double mubar, double mu_c)
 {
-    return fmax(fabs(1.0 - (p->mu_min - mu_c) / mubar), fabs(1.0 - (p->mu_max - mu_c) / mubar));
+    return fmax(fabs(1.0 - (lo - mu_c) / mubar), fabs(1.0 - (hi - mu_c) / mubar));
 }
 
-/* |weight| <= F^K with F the largest factor (of any segment's constants). */
+/* |weight| <= F^K with F the largest factor: over the profile's mu, or with segments over
+ * each segment's own mu at its own constants (a point in segment i sees only that mu; the
+ * profile's whole range at a small cell's majorant would bound factors no point has). */
 static double rrt_log_weight_bound(const struct estimator_context *ctx, const double *params,
                                    double points)
 {
     const struct profile *p = ctx->profile;
-    double f = p->segment_count ? 0.0 : rrt_largest_factor(p, params[0], params[1]);
-    for (int i = 0; i < p->segment_count; i++)
-        if (p->segment_rate[i] > 0.0) /* no collisions where the majorant is 0 */
-            f = fmax(f, rrt_largest_factor(p, p->segment_rate[i], p->segment_control[i]));
+    double f =
+        p->segment_count ? 0.0 : rrt_largest_factor(p->mu_min, p->mu_max, params[0], params[1]);
+    for (int i = 0; i < p->segment_count; i++) {
+        if (!(p->segment_rate[i] > 0.0))
+            continue; /* no collisions where the majorant is 0 */
+        double lo, hi;
+        segment_mu_range(p, i, &lo, &hi);
+        f = fmax(f, rrt_largest_factor(lo, hi, p->segment_rate[i], p->segment_control[i]));
+    }
     return f > 1.0 ? points * log(f) : 0.0;
 }
 
