@@ -29,9 +29,10 @@ compare() {
 }
 
 # Every width against one lane in the precision the configurations choose (float where
-# allowed), and the widest against one lane in double.
+# allowed), and 8 lanes (the default double width on AVX-512, so that this kernel is the one
+# other tests build too) against one lane in double.
 for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
-    for run in "auto 4 8 16" "double 16"; do
+    for run in "auto 4 8 16" "double 8"; do
         set -- $run
         precision=$1
         shift
