@@ -806,18 +806,6 @@ static const char *job_names(int (*test)(const struct job *))
     return names;
 }
 
-/* "rrt, delta": the registry's estimators that run on segments. */
-static const char *segment_estimators(void)
-{
-    static char names[256];
-    names[0] = '\0';
-    for (int i = 0; i < estimator_count(); i++)
-        if (estimator_at(i)->segments)
-            snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
-                     names[0] ? ", " : "", estimator_at(i)->name);
-    return names;
-}
-
 static int lacks_segments(const struct job *j)
 {
     return !j->e->segments;
@@ -923,7 +911,7 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
     if (grid_fixed && !segments)
         tl_usage_error("--majorant-grid %d: no estimator of --estimators runs on majorant "
                        "segments; drop it or add one that does (%s)",
-                       fixed, segment_estimators());
+                       fixed, estimator_segment_names());
 }
 
 /* What the grid search leaves out, and a given cost model without the segments' term. */

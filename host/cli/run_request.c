@@ -291,18 +291,6 @@ static void set_image_params(struct run_definition *run, const struct parsed_arg
     }
 }
 
-/* "rrt, delta": the estimators that run on majorant segments. */
-static const char *segment_estimator_names(void)
-{
-    static char names[256];
-    names[0] = '\0';
-    for (int i = 0; i < estimator_count(); i++)
-        if (estimator_at(i)->segments)
-            snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
-                     names[0] ? ", " : "", estimator_at(i)->name);
-    return names;
-}
-
 /* render --volume without --ray: one ray per pixel of the view (--size, default 64x64). */
 static void build_image_run(struct run_request *r, const struct parsed_args *args)
 {
@@ -325,7 +313,7 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
     if (m->majorant_cells > 1 && !e->segments)
         tl_usage_error("%s does not run on majorant segments (--majorant-grid %d): give "
                        "--majorant-grid 1, or an estimator that does (%s)",
-                       e->name, m->majorant_cells, segment_estimator_names());
+                       e->name, m->majorant_cells, estimator_segment_names());
     if (m->majorant_cells > 1 && !e->unbiased && m->majorant_scale < 1.0)
         tl_usage_error("%s on majorant segments needs majorants that bound mu: give "
                        "--majorant-scale 1 or more",

@@ -94,6 +94,17 @@ const char *estimator_names(void)
     return names;
 }
 
+const char *estimator_segment_names(void)
+{
+    static char names[256];
+    if (!names[0])
+        for (int i = 0; i < REGISTRY_COUNT; i++)
+            if (registry[i].estimator->segments)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+                         names[0] ? ", " : "", registry[i].estimator->name);
+    return names;
+}
+
 const char *estimator_sampling_name(const struct estimator *e, unsigned sampling)
 {
     switch (sampling) {

@@ -145,6 +145,8 @@ const char *estimator_ident(const struct estimator *e);
 unsigned estimator_id(const struct estimator *e);
 /* "rrt, delta, ..." for messages. */
 const char *estimator_names(void);
+/* "rrt, delta": the estimators that run on majorant segments (.segments). */
+const char *estimator_segment_names(void);
 /* The estimator's cost_variance, that of a Poisson count where it has none. */
 double estimator_cost_variance(const struct estimator *e, const struct estimator_context *ctx,
                                const double *params, unsigned sampling);
