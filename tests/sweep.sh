@@ -2,7 +2,7 @@
 # tracklab sweep: the table of estimators x majorant grids x controls on a volume's image.
 # Each row's image error and lookups against the closed forms' within 5 of their predicted
 # sd (error_z, lookups_z),
-# one best row per estimator, the Markdown table, and bad input.
+# one best row per estimator (the first of equal ones), the Markdown table, and bad input.
 #   sweep.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
 cd "$WORK" || exit 1
@@ -26,6 +26,16 @@ for name in ("rrt", "delta", "ray-marching"):
     pass
 else
     fail "the sweep's table: $(cat sweep.csv 2>/dev/null)"
+fi
+
+# Equal rows (the cloud's minorant is 0, so control min is none): one best, the first.
+if "$TRACKLAB" sweep -q --volume cloud --density-scale 3 --size 4x4 --samples 1024 \
+    --control none,min --estimators weighted-delta --csv tie.csv &&
+    [ "$(csv_columns tie.csv control best | tr '\n' ' ')" = "none 1 min 0 " ] &&
+    [ "$(csv_columns tie.csv error | sort -u | wc -l)" -eq 1 ]; then
+    pass
+else
+    fail "equal rows: $(cat tie.csv 2>/dev/null)"
 fi
 
 expect_status 2 "sweep needs --volume" -- sweep --csv x.csv

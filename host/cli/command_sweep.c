@@ -115,14 +115,19 @@ static void measure(struct sweep_case *k, const struct parsed_args *args,
     image_measurement_free(&m);
 }
 
+/* One best per estimator: of equal rows (a control of min where the minorant is 0 is none)
+ * the first. */
 static void mark_best(struct sweep_case *cases, int count)
 {
     for (int i = 0; i < count; i++) {
         cases[i].best = 1;
-        for (int j = 0; j < count; j++)
+        double mine = cases[i].error * cases[i].lookups;
+        for (int j = 0; j < count; j++) {
+            double theirs = cases[j].error * cases[j].lookups;
             if (cases[j].estimator == cases[i].estimator &&
-                cases[j].error * cases[j].lookups < cases[i].error * cases[i].lookups)
+                (theirs < mine || (theirs == mine && j < i)))
                 cases[i].best = 0;
+        }
     }
 }
 
