@@ -154,17 +154,6 @@ endforeach()
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_BINARY_DIR}
                               ${TRACKLAB_PYTHON})
 
-# The longest tests first (ctest --parallel starts the costliest where it has no timings of
-# its own yet, as on a fresh clone), so that none of them is left running alone at the end.
-# Rough seconds on a quiet 2-core machine.
-set_tests_properties(figure_script PROPERTIES COST 250)
-set_tests_properties(rusticl figure_command python_plot PROPERTIES COST 60)
-set_tests_properties(python_loader unbiased_unbiased_ray_marching install independent_estimator_distributions
-                     PROPERTIES COST 30)
-
-get_property(all_tests DIRECTORY PROPERTY TESTS)
-set_tests_properties(${all_tests} PROPERTIES ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 600)
-
 # The fuzz harnesses (scripts/fuzz runs them), in a clang build with TRACKLAB_FUZZ.
 if(TRACKLAB_FUZZ)
   foreach(harness profile options partial)
@@ -214,3 +203,22 @@ tracklab_script_test(volume_ray volume_ray.sh $<TARGET_FILE:check_plane>)
 tracklab_script_test(volume_image volume_image.sh $<TARGET_FILE:check_plane>)
 # The sweep over estimators, majorant grids and controls of an image.
 tracklab_script_test(sweep sweep.sh)
+
+# The longest tests first (ctest --parallel starts the costliest where it has no timings of
+# its own yet, as on a fresh clone), so that none of them is left running alone at the end.
+# Rough seconds on a fresh clone on a 2-core machine (scripts/test prints the slowest).
+set_tests_properties(figure_compose PROPERTIES COST 80)
+set_tests_properties(figure_script lane_widths PROPERTIES COST 65)
+set_tests_properties(figure_toy_estimator PROPERTIES COST 45)
+set_tests_properties(advise_volume advise checkpoint_resume slurm figure_command python_plot rusticl
+                     PROPERTIES COST 20)
+if(SYSTEM_PYTHON3)
+  set_tests_properties(volume_ray_reference volume_image_reference PROPERTIES COST 20)
+endif()
+set_tests_properties(python_loader unbiased_unbiased_ray_marching install
+                     independent_estimator_distributions PROPERTIES COST 10)
+
+# Every test, those defined above included: the build's own PoCL cache (kernels compiled
+# once per suite, shared by the tests) and a time limit.
+get_property(all_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${all_tests} PROPERTIES ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 600)
