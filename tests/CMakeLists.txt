@@ -206,17 +206,13 @@ tracklab_script_test(sweep sweep.sh)
 
 # The longest tests first (ctest --parallel starts the costliest where it has no timings of
 # its own yet, as on a fresh clone), so that none of them is left running alone at the end.
-# Rough seconds on a fresh clone on a 2-core machine (scripts/test prints the slowest).
-set_tests_properties(figure_compose PROPERTIES COST 80)
-set_tests_properties(figure_script lane_widths PROPERTIES COST 65)
-set_tests_properties(figure_toy_estimator PROPERTIES COST 45)
-set_tests_properties(advise_volume advise checkpoint_resume slurm figure_command python_plot rusticl
-                     PROPERTIES COST 20)
-if(SYSTEM_PYTHON3)
-  set_tests_properties(volume_ray_reference volume_image_reference PROPERTIES COST 20)
-endif()
-set_tests_properties(python_loader unbiased_unbiased_ray_marching install
-                     independent_estimator_distributions PROPERTIES COST 10)
+# figure_compose and figure_toy_estimator are left to the end: started beside figure_script
+# they compile the same kernels into the cold cache at the same time, which costs what the
+# packing gains (a fresh clone measured no gain from starting them first).
+set_tests_properties(figure_script PROPERTIES COST 250)
+set_tests_properties(rusticl figure_command python_plot PROPERTIES COST 60)
+set_tests_properties(python_loader unbiased_unbiased_ray_marching install independent_estimator_distributions
+                     PROPERTIES COST 30)
 
 # Every test, those defined above included: the build's own PoCL cache (kernels compiled
 # once per suite, shared by the tests) and a time limit.
