@@ -124,8 +124,8 @@ def efficiency_curves(rows):
     at each N."""
     curves = {}
     for r in rows:
-        by_lookups = 1.0 / (r["error"] * r["lookups"]) if r["error"] * r["lookups"] > 0 else math.inf
-        by_time = 1.0 / (r["error"] * r["seconds"]) if r["error"] * r["seconds"] > 0 else math.inf
+        by_lookups, by_time = (1.0 / (r["error"] * r[cost]) if r["error"] * r[cost] > 0
+                               else math.inf for cost in ("lookups", "seconds"))
         at = curves.setdefault(r["estimator"], {})
         n = int(r["majorant_grid"])
         old = at.get(n, (-math.inf, -math.inf))
