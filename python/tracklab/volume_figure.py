@@ -28,7 +28,6 @@ exit 2, nothing written; a run of tracklab that fails: its message and exit 1.
 """
 
 import csv
-import json
 import math
 import shutil
 import subprocess
@@ -39,13 +38,14 @@ import numpy as np
 
 from . import _plotting as P
 from .errors import ComposeError, InputError
+from .figures import DESCRIPTORS, Style, load_styles
 from .render import load
 
 PROGRAM = "tracklab.volume_figure"
 DEFAULT_DPI = 300
 PREVIEW_DPI = 150  # --preview: about 1050 px wide (page layout), as figure 1's
 PBRT_CELLS = 16  # pbrt-v4's majorant grid for its grid media (16^3)
-SWEEP_CSV, SWEEP_MD, IMAGES, DESCRIPTORS = "sweep.csv", "sweep.md", "images", "estimators.json"
+SWEEP_CSV, SWEEP_MD, IMAGES = "sweep.csv", "sweep.md", "images"
 GRIDS = "1,2,4,8,16,32,64"
 CONTROLS = "mean,none,mid,min"
 MAP_ROWS = (("T", "measured T", "T"), ("log10_variance", "log$_{10}$ variance", "variance"),
@@ -108,17 +108,6 @@ def render_best(args, best, images):
                      "--csv", images / f"{e}.csv")
 
 
-def load_styles(path):
-    """{name: (short label, colour, marker)} of tracklab estimators --json."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            return {d["name"]: (d["short_label"], d["colour"], d["marker"])
-                    for d in json.load(f)["estimators"]}
-    except (OSError, ValueError, KeyError, TypeError) as e:
-        raise InputError(f"{path}: not the estimators' descriptors ({type(e).__name__}: {e}); "
-                         "run without --compose-only")
-
-
 def efficiency_curves(rows):
     """{estimator: {N: (1 / (error x lookups), 1 / (error x seconds))}}, the best control
     at each N."""
@@ -155,13 +144,13 @@ def build_figure(rows, best, renders, styles, layout, dpi, title):
     grids = sorted({n for c in curves.values() for n in c})
 
     def style(e):
-        return styles.get(e, (e, "black", "o"))
+        return styles.get(e, Style(e, "black", "o"))
 
     def curve_panel(k, label, letter):
         def draw(ax):
             best_k = max(v[k] for c in curves.values() for v in c.values() if math.isfinite(v[k]))
             for e in order:
-                short, colour, marker = style(e)
+                short, colour, marker = style(e).short, style(e).colour, style(e).marker
                 ns = sorted(curves[e])
                 ys = [curves[e][n][k] / best_k for n in ns]
                 ax.plot(ns, ys, color=colour, marker=marker, ms=3.0, lw=0.9, label=short)
@@ -187,8 +176,8 @@ def build_figure(rows, best, renders, styles, layout, dpi, title):
 
     def legend(fig, frac, point):
         from matplotlib.lines import Line2D
-        handles = [Line2D([], [], color=style(e)[1], marker=style(e)[2], ms=3.0, lw=0.9,
-                          label=style(e)[0]) for e in order]
+        handles = [Line2D([], [], color=style(e).colour, marker=style(e).marker, ms=3.0,
+                          lw=0.9, label=style(e).short) for e in order]
         fig.legend(handles=handles, loc="upper center", bbox_to_anchor=point(width / 2, legend_y),
                    ncol=min(len(handles), 8), fontsize=P.FONT, frameon=False,
                    handlelength=1.8, columnspacing=1.0)
@@ -199,17 +188,17 @@ def build_figure(rows, best, renders, styles, layout, dpi, title):
                x=0.05, ha="left")
 
     label_w = 0.22
+    maps = {e: pixel_maps(renders[e]) for e in order}
     ranges = {"T": (0.0, 1.0)}
     for key in ("log10_variance", "log10_efficiency"):
-        ranges[key] = P.finite_range(np.concatenate([pixel_maps(renders[e])[key].ravel()
-                                                     for e in order]))
+        ranges[key] = P.finite_range(np.concatenate([maps[e][key].ravel() for e in order]))
     heads = sheet.row([(label_w if i == 0 else 0.04, 1.0) for i in range(len(order))],
                       height=0.3, advance=False)
     for (x, y, w, h), e in zip(heads, order):
         r = best[e]
         grid = int(r["majorant_grid"])
         control = "" if r["control"] == "-" else f", {r['control']}"
-        sheet.text_at(x + w / 2, y + 0.12, style(e)[0], ha="center", va="baseline")
+        sheet.text_at(x + w / 2, y + 0.12, style(e).short, ha="center", va="baseline")
         sheet.text_at(x + w / 2, y + 0.25, f"N = {grid}{control}", ha="center",
                       va="baseline")
     sheet.space(0.32)
@@ -221,7 +210,7 @@ def build_figure(rows, best, renders, styles, layout, dpi, title):
         lo, hi = ranges[key]
         for rect, e in zip(cells, order):
             def draw(ax, e=e, key=key, lo=lo, hi=hi):
-                P.draw_map(ax, renders[e], pixel_maps(renders[e])[key], lo, hi, P.COLOUR_MAP)
+                P.draw_map(ax, renders[e], maps[e][key], lo, hi, P.COLOUR_MAP)
                 ax.set_xticks([])
                 ax.set_yticks([])
             sheet.axes(rect, draw)
@@ -313,7 +302,7 @@ def main(argv=None):
         renders[e] = load(path)
         if renders[e].metadata.get("medium") != "image":
             raise InputError(f"{path}: not an image run of a volume; render it again")
-    styles = load_styles(out / DESCRIPTORS) if (out / DESCRIPTORS).is_file() else {}
+    styles = load_styles(out)  # {} where DIR has no descriptors
     first = renders[next(iter(best))]
     title = first.profile.split(",")[0] + f", {first.width}x{first.height} rays"
     with P.rc_context():
