@@ -24,6 +24,8 @@ expect_status 2 "--cost-model '5': give nanoseconds per sample and per lookup" -
     advise --profile bump --cost-model 5 --json out.json
 expect_status 2 "--cost-model '5,0': nanoseconds per sample must be >= 0, per lookup > 0" -- \
     advise --profile bump --cost-model 5,0 --json out.json
+expect_status 2 "--cost-model '5,2,': give nanoseconds per sample and per lookup" -- \
+    advise --profile bump --cost-model 5,2, --json out.json
 expect_status 2 "--estimators: unknown estimator 'rrrt'" -- $a --estimators rrrt
 expect_status 2 "--exr is not an option of 'tracklab advise'" -- $a --exr out.exr
 expect_status 2 "directory does not exist" -- $a --csv missing/out.csv
@@ -78,20 +80,23 @@ if grep -q "calibrating the cost model of rrt" first.txt && grep -q "(calibrated
     grep -q "(cache)" second.txt && ! grep -q calibrating second.txt &&
     grep -q "calibrating" third.txt && [ "$(grep -c "	rrt	" cache/tracklab/cost-models.tsv)" = 1 ]
 then pass; else fail "cost cache: $(cat first.txt second.txt third.txt)"; fi
-# rrt runs on majorant segments: its calibration measured the segment walk's term too. A
-# line of an older build, without that term, still reads: a profile's advice takes it as it
-# is; a volume's, which charges the walk, measures the model again whole and keeps it.
+# rrt runs on majorant segments, which a profile's advice does not walk: its model is kept
+# without the walk's term ("-"). A volume's advice, which charges the walk, measures that
+# term alone and keeps it; so it does for a line of an older build (four fields).
 cache=cache/tracklab/cost-models.tsv
-if awk -F'\t' '$2 == "rrt" { found = NF == 5 && $5 + 0 >= 0 && $5 != "-" } END { exit !found }' \
-    "$cache"; then pass; else fail "rrt's cached model lacks its segment term: $(cat "$cache")"; fi
+if awk -F'\t' '$2 == "rrt" { found = NF == 5 && $5 == "-" } END { exit !found }' "$cache"
+then pass; else fail "a profile's calibration measured a segment term: $(cat "$cache")"; fi
 awk -F'\t' -v OFS='\t' '$2 == "rrt" { NF = 4 } { print }' "$cache" >old.tsv && mv old.tsv "$cache"
+before=$(awk -F'\t' '$2 == "rrt" { print $3, $4 }' "$cache")
 "$TRACKLAB" advise --profile bump --estimators rrt >/dev/null 2>old_profile.txt
 "$TRACKLAB" advise --volume cloud --density-scale 4 --size 2x2 --estimators rrt >/dev/null \
     2>old_volume.txt
 if grep -q "ns per lookup (cache)" old_profile.txt && ! grep -q calibrating old_profile.txt &&
-    grep -q "cost model of rrt has no per-segment term" old_volume.txt &&
+    grep -q "cost model of rrt has no per-segment term: measuring it" old_volume.txt &&
+    ! grep -q "calibrating the cost model" old_volume.txt &&
     grep -q "ns per segment step (calibrated)" old_volume.txt &&
-    awk -F'\t' '$2 == "rrt" { found = NF == 5 && $5 != "-" } END { exit !found }' "$cache"
+    [ "$(awk -F'\t' '$2 == "rrt" { print $3, $4 }' "$cache")" = "$before" ] &&
+    awk -F'\t' '$2 == "rrt" { found = NF == 5 && $5 != "-" && $5 + 0 >= 0 } END { exit !found }' "$cache"
 then pass; else fail "an older cache line: $(cat old_profile.txt old_volume.txt "$cache")"; fi
 
 # RRT at fixed mubar: the best control is the mean of mu, ln 20 on the segment at T = 5%.

@@ -102,7 +102,7 @@ static int parse_cost_model(const char *text, struct cost_model *out)
         }
         at++;
     }
-    if (count < 2 || *at)
+    if (count < 2 || *at || text[strlen(text) - 1] == ',') /* "5,2," names no third term */
         tl_usage_error("--cost-model '%s': give nanoseconds per sample and per lookup, and "
                        "optionally per segment step, as '5,2' or '5,2,1'",
                        text_quoted(text));
@@ -231,7 +231,8 @@ static struct cost_model calibrate(const struct job *j, const struct cl_target *
         /* Timing noise swamped the difference of the two planes: all in the lookups. */
         fprintf(stderr,
                 "tracklab: warning: %s's cost fit was not positive (%.3g ns per sample, %.3g "
-                "per lookup); taking %.3g ns per lookup and nothing per sample\n",
+                "per lookup); taking %.3g ns per lookup and nothing per sample (advise "
+                "--recalibrate measures it again)\n",
                 j->e->name, 1e9 * c.per_sample, 1e9 * c.per_lookup,
                 1e9 * full.seconds / full.lookups);
         c = (struct cost_model){0.0, full.seconds / full.lookups, NAN};
@@ -292,7 +293,8 @@ static double calibrate_segments(const struct job *j, const struct cost_model *c
         /* Timing noise swamped the walk's time. */
         fprintf(stderr,
                 "tracklab: warning: %s's segment walk measured no time beyond its lookups "
-                "(%.3g ns per segment step); taking nothing per segment step\n",
+                "(%.3g ns per segment step); taking nothing per segment step (advise "
+                "--recalibrate measures it again)\n",
                 j->e->name, 1e9 * per_segment);
         per_segment = 0.0;
     }
@@ -312,8 +314,8 @@ static const char *cost_text(const struct cost_model *c)
 }
 
 /* segments: the advice walks segments (an estimator on them, a volume's medium), so the
- * model needs its per-segment term; a cached model without one (kept by an older build) is
- * measured again whole. */
+ * model needs its per-segment term. A model without it (calibrated for a profile, or an
+ * older build's cache line) keeps its other terms and gets that one measured and kept. */
 static void choose_cost_model(struct job *j, const struct cost_model *given,
                               const struct cl_target *target, int recalibrate, int segments)
 {
@@ -327,26 +329,24 @@ static void choose_cost_model(struct job *j, const struct cost_model *given,
     }
     const char *key = cost_cache_device_key(target);
     int cached = !recalibrate && cost_cache_find(key, j->e->name, &a->cost);
-    if (cached && j->e->segments && isnan(a->cost.per_segment) && segments) {
-        if (!quiet)
-            fprintf(stderr,
-                    "tracklab: the cached cost model of %s has no per-segment term (an older "
-                    "cache): measuring it again\n",
-                    j->e->name);
-        cached = 0;
-    }
-    if (cached) {
-        a->cost_source = "cache";
-    } else {
+    if (!cached) {
         if (!quiet)
             fprintf(stderr, "tracklab: calibrating the cost model of %s on %s\n", j->e->name,
                     target->name);
         a->cost = calibrate(j, target);
-        if (j->e->segments)
-            a->cost.per_segment = calibrate_segments(j, &a->cost, target);
-        a->cost_source = "calibrated";
-        cost_cache_store(key, j->e->name, &a->cost);
     }
+    int walk = segments && isnan(a->cost.per_segment);
+    if (walk) {
+        if (cached && !quiet)
+            fprintf(stderr,
+                    "tracklab: the cached cost model of %s has no per-segment term: measuring "
+                    "it\n",
+                    j->e->name);
+        a->cost.per_segment = calibrate_segments(j, &a->cost, target);
+    }
+    a->cost_source = cached && !walk ? "cache" : "calibrated";
+    if (!cached || walk)
+        cost_cache_store(key, j->e->name, &a->cost);
     if (!quiet)
         fprintf(stderr, "tracklab: %s: %s (%s)\n", j->e->name, cost_text(&a->cost), a->cost_source);
 }
@@ -430,6 +430,14 @@ static void advise_job(struct job *j, const struct advise_medium *m, const struc
     struct advice *a = &j->advice;
     a->estimator = j->e;
     a->sampling = j->request.run.sampling;
+    if (grid_fixed && j->grids) {
+        /* --majorant-grid N > 1: one global majorant is no choice; the grids' search
+         * (advise_on_grids) finds the best, from none. */
+        a->prediction = (struct prediction){.efficiency = NAN};
+        a->source = "closed forms";
+        snprintf(a->source_detail, sizeof a->source_detail, "closed forms");
+        return;
+    }
     if (has_closed_form_variance(j->e, a->sampling, m)) {
         int evaluations =
             optimise(j->e, a->sampling, m, j->fixed, NULL, &a->cost, b, &a->prediction);
@@ -468,11 +476,8 @@ static void advise_on_grids(const struct advise_medium *m, const struct budget *
     struct advice *list[64];
     int count = 0;
     for (int k = 0; k < job_count; k++)
-        if (jobs[k].grids) {
+        if (jobs[k].grids)
             list[count++] = &jobs[k].advice;
-            if (grid_fixed) /* --majorant-grid N > 1: one global majorant is not a choice */
-                jobs[k].advice.prediction.efficiency = NAN;
-        }
     advise_grids(&grid, list, count, b);
     for (int k = 0; k < job_count; k++)
         jobs[k].advice.exact = prediction_exact(&jobs[k].advice.prediction, m);

@@ -18,7 +18,9 @@ double cost_model_seconds(const struct cost_model *c, double samples, double loo
                           double segment_steps)
 {
     double seconds = c->per_sample * samples + c->per_lookup * lookups;
-    return segment_steps > 0.0 ? seconds + c->per_segment * segment_steps : seconds;
+    /* A model without the walk's term (NaN: not measured) charges the walk nothing. */
+    return segment_steps > 0.0 && !isnan(c->per_segment) ? seconds + c->per_segment * segment_steps
+                                                         : seconds;
 }
 
 double budget_samples(const struct budget *b, double seconds_per_sample)
