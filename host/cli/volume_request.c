@@ -53,10 +53,10 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
 {
     const char *spec = args->value[OPT_VOLUME];
     const char *view_text = args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z";
-    double scale = 1.0;
-    *u = *w = 0.5;
-    if (args->value[OPT_RAY])
-        parse_ray(args->value[OPT_RAY], u, w);
+    double scale = 1.0, point[2];
+    volume_request_ray_point(args, point);
+    *u = point[0];
+    *w = point[1];
     if (args->value[OPT_DENSITY_SCALE]) {
         scale = parse_real("--density-scale", args->value[OPT_DENSITY_SCALE]);
         if (!(scale > 0.0))
@@ -267,6 +267,17 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
     return count;
 }
 
+/* One cell over the whole support (a grid of 1): its majorant (scale x the largest voxel)
+ * and its control of `kind`, in a ray's units (times the ray's length along the view). */
+static void global_constants(const struct majorant_grid *grid, const struct volume_view *view,
+                             enum control_kind kind, double scale, double *majorant,
+                             double *control)
+{
+    double length = view->hi[view->axis] - view->lo[view->axis];
+    *majorant = scale * grid->max[0] * length;
+    *control = cell_control(kind, grid->max[0], grid->min[0], grid->mean[0]) * length;
+}
+
 void volume_request_ray_point(const struct parsed_args *args, double point[2])
 {
     point[0] = point[1] = 0.5;
@@ -294,9 +305,7 @@ void volume_request_global(const struct parsed_args *args, enum control_kind kin
     open_view(args, &volume, &view, &u, &w);
     struct majorant_grid grid;
     majorant_grid_build(&grid, &volume, 1);
-    double length = view.hi[view.axis] - view.lo[view.axis];
-    *majorant = scale * grid.max[0] * length;
-    *control = cell_control(kind, grid.max[0], grid.min[0], grid.mean[0]) * length;
+    global_constants(&grid, &view, kind, scale, majorant, control);
     majorant_grid_free(&grid);
     volume_free(&volume);
 }
@@ -404,8 +413,7 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
      * crosses it whole, so in the rays' units each is the world value times the ray's
      * length. With finer grids each ray has its segments, and these give its mubar and mu_c
      * (their optical depths, core/run.c); the constants then only describe the volume. */
-    m->majorant = m->majorant_scale * grid.max[0] * length;
-    m->control = cell_control(kind, grid.max[0], grid.min[0], grid.mean[0]) * length;
+    global_constants(&grid, &view, kind, m->majorant_scale, &m->majorant, &m->control);
     majorant_grid_free(&grid);
     volume_free(&volume);
     m->densest = -1;
