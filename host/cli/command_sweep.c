@@ -116,15 +116,15 @@ static void measure(struct sweep_case *k, const struct parsed_args *args,
 }
 
 /* One best per estimator: of equal rows (a control of min where the minorant is 0 is none)
- * the first. */
+ * the first; a row without a finite error x lookups is never one. */
 static void mark_best(struct sweep_case *cases, int count)
 {
     for (int i = 0; i < count; i++) {
-        cases[i].best = 1;
         double mine = cases[i].error * cases[i].lookups;
-        for (int j = 0; j < count; j++) {
+        cases[i].best = isfinite(mine);
+        for (int j = 0; j < count && cases[i].best; j++) {
             double theirs = cases[j].error * cases[j].lookups;
-            if (cases[j].estimator == cases[i].estimator &&
+            if (cases[j].estimator == cases[i].estimator && isfinite(theirs) &&
                 (theirs < mine || (theirs == mine && j < i)))
                 cases[i].best = 0;
         }
