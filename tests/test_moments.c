@@ -188,6 +188,38 @@ static void test_snapshots(void)
     run_state_free(&s);
 }
 
+/* The paired comparison of two runs of the same random numbers: values rounded within the
+ * bound agree; one sample that took another path agrees only where a flip is allowed; a
+ * bias of 1e-5 on every value, far below one flip's allowance, is beyond rounding. */
+static void test_paired_ratio(void)
+{
+    enum { N = 4096 };
+    static double exact[N], rounded[N], flipped[N], biased[N];
+    uint64_t state = 7;
+    const double rounding = 1e-7;
+    for (int i = 0; i < N; i++) {
+        state = state * 6364136223846793005u + 1442695040888963407u;
+        exact[i] = 0.5 + (double)(state >> 11) * (1.0 / 9007199254740992.0); /* in [0.5, 1.5) */
+        rounded[i] = exact[i] * (1.0 + rounding * 0.99); /* the worst case: all off one way */
+        flipped[i] = rounded[i];
+        biased[i] = exact[i] * (1.0 + 1e-5);
+    }
+    flipped[N / 2] = 2.0 * exact[N / 2] + 3.0; /* its path went on */
+    struct moments a = chunk_of(exact, N, 0.25), b = chunk_of(rounded, N, 0.25),
+                   f = chunk_of(flipped, N, 0.25), c = chunk_of(biased, N, 0.25);
+    double same = moments_paired_ratio(&a, &b, rounding, 0.0);
+    CHECK(same <= 1.0, "rounded within the bound: ratio %.3g", same);
+    CHECK(moments_paired_ratio(&a, &a, 0.0, 0.0) == 0.0, "identical runs: ratio 0");
+    double strict = moments_paired_ratio(&a, &f, rounding, 0.0);
+    double allowed = moments_paired_ratio(&a, &f, rounding, 1.0);
+    CHECK(strict > 1.0 && allowed <= 1.0,
+          "one flipped sample: ratio %.3g without a flip, %.3g with", strict, allowed);
+    double bias = moments_paired_ratio(&a, &c, rounding, 0.0);
+    CHECK(bias > 1.0, "a bias of 1e-5 beyond rounding of 1e-7: ratio %.3g", bias);
+    struct moments empty = {0};
+    CHECK(isnan(moments_paired_ratio(&a, &empty, rounding, 0.0)), "no samples: NaN");
+}
+
 int main(void)
 {
     test_pairwise_merge();
@@ -195,5 +227,6 @@ int main(void)
     test_resume_is_exact();
     test_tail();
     test_snapshots();
+    test_paired_ratio();
     return check_summary();
 }

@@ -132,37 +132,60 @@ static double sample_rounding_bound(const struct run_setup *setup, int i)
 }
 
 /* Kernel and host run the same source on the same random numbers, so a configuration's two
- * means differ by rounding alone: each sample's value lies within its rounding bound
- * (core/precision.h) of the exact one, relative to the values' magnitude, whose mean is at most
- * their root mean square. Every configuration with measured means on both sides is compared, and a
- * run with none compared fails. */
+ * means differ by rounding alone (core/precision.h), and by the samples whose path a
+ * rounding changed (a branch flip: core/moments.h). A flip that moves a step across a
+ * segment's end changes the lookup count, by one at least, so the counts' difference
+ * bounds those; one that moves a uniform across a 0/1 decision's threshold may leave the
+ * count as it was, so a configuration of random paths (a lookup count with variance) that
+ * only one flipped sample explains is counted as such. Every sample's thresholds move by at most
+ * its rounding bound r, so a lookup flips with probability at most 2 r: all flips together stay
+ * within a Poisson bound (5 sd) of the sum of 2 r over the lookups, where a biased kernel would
+ * move almost every configuration. Every configuration with measured means on both sides is
+ * compared, and a run with none compared fails. */
 static int check_agreement(const struct run_setup *setup, const struct side *kernel,
                            const struct side *host, struct json_writer *json)
 {
-    double worst = 0.0;
+    double worst = 0.0, flips_expected = 0.0;
     int compared = 0, beyond = 0;
+    uint64_t counted_flips = 0, inferred_flips = 0;
     for (int i = 0; i < setup->count; i++) {
         const struct moments *a = &kernel->stats[i], *b = &host->stats[i];
         if (!result_measured(a) || !result_measured(b))
             continue;
         compared++;
-        double rms = sqrt(
-            fmax(a->mean * a->mean + moments_variance(a), b->mean * b->mean + moments_variance(b)));
-        double bound = 2.0 * sample_rounding_bound(setup, i) * rms;
-        double difference = fabs(a->mean - b->mean);
-        double ratio = bound > 0.0 ? difference / bound : difference == 0.0 ? 0.0 : INFINITY;
+        double rounding = sample_rounding_bound(setup, i);
+        flips_expected +=
+            2.0 * rounding * (double)(a->lookups > b->lookups ? a->lookups : b->lookups);
+        uint64_t flips =
+            a->lookups > b->lookups ? a->lookups - b->lookups : b->lookups - a->lookups;
+        counted_flips += flips;
+        double ratio = moments_paired_ratio(a, b, rounding, (double)flips);
+        int random_path = setup->configs[i].reference.cost_variance > 0.0;
+        if (!(ratio <= 1.0) && flips == 0 && random_path) {
+            double one_flip = moments_paired_ratio(a, b, rounding, 1.0);
+            if (one_flip <= 1.0) {
+                inferred_flips++;
+                ratio = one_flip;
+            }
+        }
         if (!(ratio <= 1.0))
             beyond++;
         worst = isnan(ratio) ? INFINITY : fmax(worst, ratio);
     }
-    int ok = compared > 0 && beyond == 0;
+    double flip_limit = flips_expected + 5.0 * sqrt(flips_expected) + 5.0;
+    double flips = (double)(counted_flips + inferred_flips);
+    int ok = compared > 0 && beyond == 0 && flips <= flip_limit;
     fprintf(report,
-            "kernel vs host means (paired): largest |difference| / rounding bound = %.3g over %d "
-            "of %d configurations, %d beyond it %s\n",
-            worst, compared, setup->count, beyond, ok ? "ok" : "MISMATCH");
+            "kernel vs host means (paired): largest |difference| / allowance = %.3g over %d of %d "
+            "configurations, %d beyond it; branch flips %.0f (%.0f in the lookup counts, %.0f "
+            "inferred), at most %.3g expected %s\n",
+            worst, compared, setup->count, beyond, flips, (double)counted_flips,
+            (double)inferred_flips, flip_limit, ok ? "ok" : "MISMATCH");
     json_real(json, "agreement_largest_ratio", worst);
     json_integer(json, "agreement_compared", compared);
     json_integer(json, "agreement_beyond", beyond);
+    json_real(json, "agreement_flips", flips);
+    json_real(json, "agreement_flip_limit", flip_limit);
     return ok;
 }
 

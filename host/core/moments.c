@@ -61,6 +61,23 @@ double moments_variance(const struct moments *m)
     return m->count > 1 ? m->m2 / (double)(m->count - 1) : NAN;
 }
 
+double moments_paired_ratio(const struct moments *a, const struct moments *b,
+                            double sample_rounding, double flips)
+{
+    if (a->count == 0 || b->count == 0)
+        return NAN;
+    double rms_a = sqrt(a->mean * a->mean + a->m2 / (double)a->count);
+    double rms_b = sqrt(b->mean * b->mean + b->m2 / (double)b->count);
+    double allowed = 2.0 * sample_rounding * fmax(rms_a, rms_b);
+    if (flips > 0.0) {
+        double largest_a = fabs(a->mean) + sqrt(a->m2), largest_b = fabs(b->mean) + sqrt(b->m2);
+        double samples = (double)(a->count < b->count ? a->count : b->count);
+        allowed += flips * (largest_a + largest_b) / samples;
+    }
+    double difference = fabs(a->mean - b->mean);
+    return allowed > 0.0 ? difference / allowed : difference == 0.0 ? 0.0 : INFINITY;
+}
+
 int block_shape_merges(const struct block_shape *s, int level, uint64_t index)
 {
     int merges = 0, top = s->count - 1;

@@ -35,6 +35,16 @@ void moments_from_sums(struct moments *out, tl_u32 count, tl_u32 nonfinite, tl_u
 /* The sample variance m2 / (count - 1), NaN below two samples. */
 double moments_variance(const struct moments *m);
 
+/* Two runs of the same random numbers (the kernel and the host's C build): how far apart
+ * their means are, over what they may differ by, so that <= 1 is agreement. Each sample's
+ * value is within sample_rounding (relative to the values' root mean square) of the exact
+ * one on either side, and `flips` samples may have taken another path (a rounding moved a
+ * step across a segment's end, or a uniform across a decision's threshold): such a sample's
+ * value may differ by anything one sample of each side can be, at most |mean| + sqrt(m2).
+ * NaN where either side has no samples. */
+double moments_paired_ratio(const struct moments *a, const struct moments *b,
+                            double sample_rounding, double flips);
+
 #define MAX_BLOCKS 130 /* 2 per level of a 64-bit chunk index, and a spare */
 
 /* Which aligned blocks a set of statistics holds, in sample order, and the run's last,
