@@ -6,6 +6,7 @@
 
 #include "../kernels/tl_common.h"
 
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -333,11 +334,51 @@ int cl_choose_devices(const char *spec, struct cl_target *out, int capacity)
     return n;
 }
 
+/* A process renders many planes on the same kernels (a figure set, a sweep, advise's
+ * candidates): each device keeps one context, and each context the programs built in it,
+ * for the whole process, since building a program again, even out of the driver's cache,
+ * took 0.08 s a plane, most of a small plane's time. Runners are opened and closed on the
+ * main thread; the lock keeps the tables right should that change. */
+enum { MAX_KEPT_CONTEXTS = 16, MAX_KEPT_PROGRAMS = 64 };
+
+struct kept_program {
+    cl_context context;
+    char options[1024];
+    cl_program program;
+};
+
+static struct {
+    pthread_mutex_t lock;
+    int contexts, programs;
+    cl_device_id device[MAX_KEPT_CONTEXTS];
+    cl_context context[MAX_KEPT_CONTEXTS];
+    struct kept_program program[MAX_KEPT_PROGRAMS];
+} kept = {.lock = PTHREAD_MUTEX_INITIALIZER};
+
+static cl_context context_of_device(cl_device_id device)
+{
+    for (int i = 0; i < kept.contexts; i++)
+        if (kept.device[i] == device) {
+            clRetainContext(kept.context[i]); /* the session's reference */
+            return kept.context[i];
+        }
+    cl_int status;
+    cl_context context = clCreateContext(NULL, 1, &device, NULL, NULL, &status);
+    CL_CHECK(status);
+    if (kept.contexts < MAX_KEPT_CONTEXTS) {
+        kept.device[kept.contexts] = device;
+        kept.context[kept.contexts++] = context;
+        clRetainContext(context); /* the table's reference */
+    }
+    return context;
+}
+
 void cl_session_open(struct cl_session *session, const struct cl_target *target)
 {
+    pthread_mutex_lock(&kept.lock);
+    session->context = context_of_device(target->device);
+    pthread_mutex_unlock(&kept.lock);
     cl_int status;
-    session->context = clCreateContext(NULL, 1, &target->device, NULL, NULL, &status);
-    CL_CHECK(status);
     session->queue = clCreateCommandQueue(session->context, target->device, 0, &status);
     CL_CHECK(status);
 }
@@ -365,21 +406,47 @@ static void report_build_failure(cl_program program, const struct cl_target *tar
                      target->index, target->name, cl_status_name(status), options);
 }
 
-cl_program cl_build(const struct cl_session *session, const struct cl_target *target,
-                    const char *options)
+static cl_program build_from_source(const struct cl_session *session,
+                                    const struct cl_target *target, const char *options)
 {
     cl_int status;
     const char *sources[] = {tl_kernel_source};
     cl_program program = clCreateProgramWithSource(session->context, 1, sources, NULL, &status);
     CL_CHECK(status);
+    status = clBuildProgram(program, 1, &target->device, options, NULL, NULL);
+    if (status != CL_SUCCESS)
+        report_build_failure(program, target, options, status);
+    return program;
+}
+
+cl_program cl_build(const struct cl_session *session, const struct cl_target *target,
+                    const char *options)
+{
     /* A test hook (tests/cli_errors.sh): a kernel that does not compile. */
     char broken[1024];
     if (getenv("TRACKLAB_TEST_BROKEN_KERNEL")) {
         snprintf(broken, sizeof broken, "%s -DTL_TEST_BROKEN_KERNEL", options);
         options = broken;
     }
-    status = clBuildProgram(program, 1, &target->device, options, NULL, NULL);
-    if (status != CL_SUCCESS)
-        report_build_failure(program, target, options, status);
+    pthread_mutex_lock(&kept.lock);
+    cl_program program = NULL;
+    for (int i = 0; i < kept.programs && !program; i++)
+        if (kept.program[i].context == session->context &&
+            strcmp(kept.program[i].options, options) == 0)
+            program = kept.program[i].program;
+    if (program) {
+        clRetainProgram(program); /* the caller's reference */
+    } else {
+        program = build_from_source(session, target, options);
+        struct kept_program *k = &kept.program[kept.programs];
+        if (kept.programs < MAX_KEPT_PROGRAMS && strlen(options) < sizeof k->options) {
+            k->context = session->context;
+            strcpy(k->options, options);
+            k->program = program;
+            kept.programs++;
+            clRetainProgram(program); /* the table's reference */
+        }
+    }
+    pthread_mutex_unlock(&kept.lock);
     return program;
 }
