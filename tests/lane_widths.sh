@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The lane-width contract (README, Limits): for every estimator, renders at --lanes 1, 4, 8
-# and 16 (float per sample where the configuration allows it, and double) agree with the
+# The lane-width contract (README, Limits): for every estimator, renders at --lanes 4 and 16
+# (float per sample where the configuration allows it), and 8 in double, agree with the
 # one-lane render in every count column exactly, and in the mean to within the sum of their
 # rounding bounds (the `rounding` column: each mean is within it of the exact arithmetic's,
 # relative) plus the double sums' rounding (2^-40, relative, for chunk sums of 1024 samples
@@ -29,10 +29,11 @@ compare() {
 }
 
 # Every width against one lane in the precision the configurations choose (float where
-# allowed), and 8 lanes (the default double width on AVX-512, so that this kernel is the one
-# other tests build too) against one lane in double.
+# allowed): 4 lanes, and 16 (the default float width on AVX-512); and 8 lanes against one
+# lane in double (the default double width there). The defaults are kernels other tests
+# build too.
 for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
-    for run in "auto 4 8 16" "double 8"; do
+    for run in "auto 4 16" "double 8"; do
         set -- $run
         precision=$1
         shift

@@ -1211,10 +1211,22 @@ def build_figure4(part, comp, layout, dpi):
 
 # ============================================================ output and CLI
 
-def write_figure(stem, fig, manifest, out, dpi):
-    P.save_figure(fig, out / f"{stem}.png", "png", dpi)
-    P.save_figure(fig, out / f"{stem}.pdf", "pdf", dpi)
+FORMATS = ("png", "pdf")
+
+
+def write_figure(stem, fig, manifest, out, dpi, formats=FORMATS):
+    """The figure in each format, and its manifest naming the files written."""
+    for fmt in formats:
+        P.save_figure(fig, out / f"{stem}.{fmt}", fmt, dpi)
+    manifest = dict(manifest, files={f: n for f, n in manifest["files"].items() if f in formats})
     P.save_json(manifest, out / f"{stem}.json")
+
+
+def parse_formats(text):
+    formats = [f.strip() for f in text.split(",") if f.strip()]
+    if not formats or any(f not in FORMATS for f in formats):
+        raise argparse.ArgumentTypeError(f"expected a list of png, pdf, got {text!r}")
+    return tuple(f for f in FORMATS if f in formats)
 
 
 def parse_figures(text):
@@ -1247,6 +1259,9 @@ def parse_args(argv):
                         "estimator subdirectories)")
     p.add_argument("--dpi", type=parse_dpi, default=DEFAULT_DPI,
                    help="PNG resolution (default %(default)s)")
+    p.add_argument("--formats", type=parse_formats, default=FORMATS,
+                   help="comma-separated files to write of each figure: png, pdf (default "
+                        "both; png alone draws in about half the time)")
     p.add_argument("--layout", choices=("page", "column"), default="page",
                    help="figure width: page 7 in (default) or column 3.4 in")
     p.add_argument("--preview", type=Path, metavar="PATH",
@@ -1300,7 +1315,7 @@ def main(argv=None):
     for stem, f, fig, manifest in drawn:
         wanted = 4 if isinstance(f, str) else f
         if args.out is not None and wanted in figures:
-            write_figure(stem, fig, manifest, args.out, args.dpi)
+            write_figure(stem, fig, manifest, args.out, args.dpi, args.formats)
         if args.preview is not None and f == 1:
             P.save_palette_png(fig, args.preview, PREVIEW_DPI, PREVIEW_COLOURS)
     if comp:

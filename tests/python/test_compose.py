@@ -21,7 +21,6 @@ import json
 import math
 import shutil
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -43,17 +42,7 @@ from tracklab import _plotting as P  # noqa: E402
 from tracklab import figures as F  # noqa: E402
 from tracklab.render import load  # noqa: E402
 
-checks = testlib.Checks("compose")
-_run = checks.run
-
-
-def timed_run(what, fn):
-    start = time.monotonic()
-    _run(what, fn)
-    print(f"test_compose: {what}: {time.monotonic() - start:.1f} s")
-
-
-checks.run = timed_run
+checks = testlib.Checks("test_compose")
 DPI = 12  # the drawing is what is tested, not its looks: small and fast
 SPECIAL = {"zero": 0.0, "denormal": 5e-324, "nan": math.nan, "inf": math.inf,
            "-inf": -math.inf}
@@ -67,12 +56,15 @@ def estimators_of(d):
     return ["rrt"] + sorted(p.name for p in Path(d).iterdir() if p.is_dir())
 
 
-def compose(data, out, *extra):
-    """python -m tracklab.figures in this process: (status, stderr)."""
+def compose(data, out, *extra, formats="png"):
+    """python -m tracklab.figures in this process: (status, stderr). PNG alone but where
+    the PDFs are asked for: what is tested is composing, and the PDF's fonts took a third
+    of the time."""
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
         status = P.run_cli(F.PROGRAM, F.main, ["--data", str(data), "--out", str(out),
-                                               "--dpi", str(DPI), *map(str, extra)])
+                                               "--dpi", str(DPI), "--formats", formats,
+                                               *map(str, extra)])
     return status, err.getvalue()
 
 
@@ -116,12 +108,18 @@ def check_listed(rows, data):
                 assert np.isnan(F.efficiency_grid(r)).all(), (e, n, tag)
 
 
-def check_set(out, estimators, profiles, where, figures="1,2,3,4"):
+def check_set(out, estimators, profiles, where, figures="1,2,3,4", formats="png"):
     stems = [f for f in figures.split(",")] + (["4b"] if "4" in figures else [])
     want = {f"figure{s}.{e}" for s in stems
-            for e in ("png", "pdf", "json")} | {"figure4_table.csv", "figure4_table.md"}
+            for e in formats.split(",") + ["json"]} | {"figure4_table.csv", "figure4_table.md"}
     got = {p.name for p in out.iterdir()}
     assert want <= got, f"{where}: missing {sorted(want - got)}"
+    unasked = {p for p in got if p.split(".")[-1] in F.FORMATS} - want
+    assert not unasked, f"{where}: --formats {formats} wrote {sorted(unasked)}"
+    for stem in stems:  # the manifest names the files written, no others
+        with open(out / f"figure{stem}.json", encoding="utf-8") as f:
+            files = json.load(f)["files"]
+        assert files == {e: f"figure{stem}.{e}" for e in formats.split(",")}, (where, files)
     rows = table(out)
     groups = check_rows(rows, where)
     got = {r["estimator"] for r in rows}
@@ -135,11 +133,13 @@ def check_set(out, estimators, profiles, where, figures="1,2,3,4"):
 # ---- every set (sample counts), every estimator: figures 1-4 from the first set, figure 4
 # and the table (what the sample count changes: zero and rounding errors) from the others
 for i, data in enumerate(SETS):
-    def t_set(data=data, figures="1,2,3,4" if i == 0 else "4"):
+    def t_set(data=data, figures="1,2,3,4" if i == 0 else "4",
+              formats="png,pdf" if i == 0 else "png"):
         out = WORK / f"out-{data.name}"
-        status, err = compose(data, out, "--figures", figures)
+        status, err = compose(data, out, "--figures", figures, formats=formats)
         assert status == 0 and not err, (status, err)
-        rows = check_set(out, estimators_of(data), testlib.PROFILES, data.name, figures)
+        rows = check_set(out, estimators_of(data), testlib.PROFILES, data.name, figures,
+                         formats)
         check_listed(rows, data)
         # on const, ray marching's only error is rounding, at any sample count
         rm = [r for r in rows if r["profile"] == "const" and r["estimator"] == "ray-marching"]

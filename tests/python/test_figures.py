@@ -26,7 +26,7 @@ testlib.require("numpy", "pandas", "matplotlib", "PIL")
 TRACKLAB, WORK = testlib.setup()
 KNOWN = testlib.estimators(TRACKLAB)
 
-checks = testlib.Checks("figures")
+checks = testlib.Checks("test_figures")
 DPI = 50
 FIG_ROWS = {1: ["const", "ramp_up", "ramp_down", "step", "bump"],
             2: ["spike", "hole", "cos", "expfall"]}
@@ -271,6 +271,8 @@ def t_input_errors():
     expect_input_error(["--data", WORK / "no-such-dir", "--out", bad_out], "no-such-dir",
                        bad_out)
     expect_input_error(["--data", data, "--out", bad_out, "--figures", "7"], "7", bad_out)
+    expect_input_error(["--data", data, "--out", bad_out, "--formats", "png,svg"], "svg",
+                       bad_out)
     shutil.copy(data / "bump_T25.csv", part / "bump_T05.csv")  # the wrong T
     expect_input_error(["--data", part, "--out", bad_out], "bump_T05.csv", bad_out)
 
@@ -284,13 +286,22 @@ def t_wrapper_script():
 
 
 def t_tracklab_figure_composes():
-    """tracklab figure runs the module itself (python -m tracklab.figures)."""
+    """tracklab figure runs the module itself (python -m tracklab.figures on its --out),
+    through a Python that notes its arguments and composes at a small dpi (the drawing at
+    the default dpi is no part of what is tested, and took most of this check's time)."""
     d = WORK / "composed"
-    env = dict(os.environ, TRACKLAB_PYTHON=sys.executable)
+    noted = WORK / "python-arguments"
+    wrapper = WORK / "noting-python"
+    wrapper.write_text(f'#!/bin/sh\nprintf "%s\\n" "$*" >>"{noted}"\n'
+                       f'exec "{sys.executable}" "$@" --dpi 12\n')
+    wrapper.chmod(0o755)
+    env = dict(os.environ, TRACKLAB_PYTHON=str(wrapper))
     p = testlib.run([TRACKLAB, "figure", "--out", d, "--size", "4x3", "--samples", "64",
                      "--quiet"], env=env)
     # this Python has the packages (required above): not composing is a failure
     assert p.returncode == 0 and "not composed" not in p.stderr, p.stderr
+    assert noted.read_text() == f"-m tracklab.figures --data {d} --out {d} --figures 1,2,3\n", \
+        noted.read_text()
     assert (d / "figure1.png").is_file() and (d / "figure3.json").is_file(), listing(d)
 
 

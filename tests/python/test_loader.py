@@ -24,7 +24,7 @@ import pandas as pd  # noqa: E402
 
 import tracklab  # noqa: E402
 
-checks = testlib.Checks("loader")
+checks = testlib.Checks("test_loader")
 try:
     import OpenEXR  # noqa: F401
     HAVE_EXR = True

@@ -24,7 +24,7 @@ testlib.require("numpy", "pandas", "matplotlib", "PIL")
 TRACKLAB, WORK = testlib.setup()
 (WORK / "o").mkdir()  # plot, like render, writes only into existing directories
 
-checks = testlib.Checks("plot")
+checks = testlib.Checks("test_plot")
 try:
     import OpenEXR  # noqa: F401
     HAVE_EXR = True

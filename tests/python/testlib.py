@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -82,7 +83,9 @@ class Checks:
         return ok
 
     def run(self, what, fn):
-        """fn() raising AssertionError (or anything) counts as a failure."""
+        """fn() raising AssertionError (or anything) counts as a failure; prints its time,
+        so that a check grown beyond what it needs is seen."""
+        start = time.monotonic()
         try:
             fn()
         except Exception as e:  # report, go on with the next check
@@ -91,6 +94,7 @@ class Checks:
                        + "".join(traceback.format_exc().splitlines(True)[-4:]))
         else:
             self.check(True, what)
+        print(f"{self.name}: {what}: {time.monotonic() - start:.1f} s")
 
     def finish(self, work=None):
         if work is not None:
