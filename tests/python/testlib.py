@@ -110,7 +110,24 @@ def run(cmd, **kw):
 
 
 def python_module(module, *args):
-    return run([sys.executable, "-m", module, *args])
+    """`python -m MODULE ARGS` run in this process, as a CompletedProcess (status, stdout,
+    stderr): every command of the package is main(argv) under _plotting.run_cli, which
+    gives its exit status, so a call saves starting Python and importing matplotlib
+    (seconds each, most of a small plot's time). A crash raises here, a failed check."""
+    import contextlib
+    import importlib
+    import io
+    plotting = importlib.import_module("tracklab._plotting")
+    command = importlib.import_module(module)
+    argv = [str(a) for a in args]
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            status = plotting.run_cli(command.PROGRAM, command.main, argv)
+        except SystemExit as e:  # --help
+            status = e.code if isinstance(e.code, int) else int(e.code is not None)
+    return subprocess.CompletedProcess([sys.executable, "-m", module, *argv], status,
+                                       out.getvalue(), err.getvalue())
 
 
 def render(tracklab, *args):
