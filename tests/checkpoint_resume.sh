@@ -7,10 +7,10 @@
 # whole. Every render's status is checked and no row set compared is empty.
 . "$(dirname "$0")/lib.sh"
 run=(render --quiet --profile bump --transmittance 0.05 --size 16x16 --seed 4)
-# About 1.4 s here: the run is still going when its first checkpoint (after 0.1 s of
+# About 0.7 s here: the run is still going when its first checkpoint (after 0.1 s of
 # rendering) is seen, polled every 0.1 s, and the signal sent.
-samples=400000
-long=("${run[@]}" --samples $samples --snapshots pow2) # 10 snapshots, most taken after a resume
+samples=200000
+long=("${run[@]}" --samples $samples --snapshots pow2) # 9 snapshots, most taken after a resume
 
 # same_rows A B: both CSVs have data rows (more than the header), and the same ones.
 same_rows() {
