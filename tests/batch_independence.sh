@@ -5,11 +5,13 @@
 . "$(dirname "$0")/lib.sh"
 estimator=$(cli_name "$1")
 
+# 2500 samples: two chunks of 1024 and a partial one, so that rounds of 1, 2 and 3 chunks
+# split the run differently.
 run() { # OUTPUT ARGS...
     local out=$1
     shift
     "$TRACKLAB" render --quiet --estimator "$estimator" --profile spike --transmittance 0.05 \
-        --samples 5000 --csv "$WORK/$out" "$@" || fail "render $*"
+        --samples 2500 --csv "$WORK/$out" "$@" || fail "render $*"
     csv_rows "$WORK/$out" >"$WORK/$out.rows"
 }
 size=$(plane_size "$estimator" 13 11)
