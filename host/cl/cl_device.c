@@ -438,8 +438,8 @@ cl_program cl_build(const struct cl_session *session, const struct cl_target *ta
         clRetainProgram(program); /* the caller's reference */
     } else {
         program = build_from_source(session, target, options);
-        struct kept_program *k = &kept.program[kept.programs];
-        if (kept.programs < MAX_KEPT_PROGRAMS && strlen(options) < sizeof k->options) {
+        if (kept.programs < MAX_KEPT_PROGRAMS && strlen(options) < sizeof kept.program[0].options) {
+            struct kept_program *k = &kept.program[kept.programs];
             k->context = session->context;
             strcpy(k->options, options);
             k->program = program;

@@ -85,11 +85,14 @@ struct cl_session {
     cl_command_queue queue;
 };
 
+/* A queue on the device's context, which the process keeps (one per device) from the
+ * first session on, with the programs built in it. */
 void cl_session_open(struct cl_session *session, const struct cl_target *target);
 void cl_session_close(struct cl_session *session);
 
-/* Builds the embedded kernel source with options; a build failure exits with the device's
- * name, the options and the compiler's log (status 1). */
+/* The embedded kernel source built with options, once per context and options in a process
+ * (later calls get the same program, retained: release it as one built); a build failure
+ * exits with the device's name, the options and the compiler's log (status 1). */
 cl_program cl_build(const struct cl_session *session, const struct cl_target *target,
                     const char *options);
 
