@@ -24,6 +24,8 @@
  *                      mu = mu(x) on the lanes in `at`; returns the lanes whose sample goes on
  *   tl_NAME_finish(state, lanes, params)    the weight of the samples ending on `lanes`
  * The host scales the weight by the estimator's factor (exp(-mu_c) for RRT) in double.
+ * On a ray with majorant segments every estimator sees the homogeneous problem the ray maps
+ * to (tl_process.h): collisions of constant rate Lambda, points and mu in its coordinate.
  *
  * Each lane runs one sample; a lane whose sample ends takes the next sample of the chunk at
  * once (lane l runs samples l, l + TL_LANES, ...). Every iteration draws four uniforms per
@@ -68,6 +70,8 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
     tl_lane_totals_clear(&totals);
     TL_E(state) state;
     TL_E(start)(&state, (tl_vmask)-1, &params); /* every lane, so none is left undefined */
+    /* Estimators with their own points use the process only for its walk through the
+     * segments (tl_segment_place). */
 #if TL_E_HAS_PROCESS
     const int uses_process = !TL_E_HAS_OWN || sampling != TL_SAMPLING_OWN;
     tl_process process;
@@ -75,6 +79,9 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
     if (uses_process)
         tl_process_start(&process, active, config, thresholds, low + offset, high, seed, stream);
 #else
+    const int uses_process = 0;
+    tl_process process;
+    tl_process_init(&process, sampling, (tl_real)1, profile);
     (void)thresholds;
 #endif
     tl_vmask going = active;
@@ -99,11 +106,13 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
 #else
             tl_vmask inside = going & TL_E(next)(&state, going, u[j], decision[j], &x, &params);
 #endif
-            tl_vreal mu = tl_profile_eval(profile, x);
-#if TL_E_HAS_PROCESS
-            if (profile->segment_count) /* only for estimators that declare segments */
-                mu = tl_segment_residual(&process, mu);
+#if TL_E_HAS_OWN
+            if (!uses_process && profile->segment_count) /* own points are majorant depths */
+                x = tl_segment_place(&process, inside, x);
 #endif
+            tl_vreal mu = tl_profile_eval(profile, x);
+            if (profile->segment_count)
+                tl_segment_view(&process, &x, &mu);
             going = inside & TL_E(collide)(&state, inside, x, mu, decision[j], &params);
             points += TL_ONES(TL_IMASK(inside));
         }
@@ -127,6 +136,8 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
         if (uses_process)
             tl_process_start(&process, fresh, config, thresholds, low + offset, high, seed, stream);
 #endif
+        if (!uses_process)
+            tl_segment_restart(&process, fresh);
     }
     tl_lane_totals_write(&totals, out);
 }

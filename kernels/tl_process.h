@@ -11,7 +11,14 @@
 /* With majorant segments (tl_profile.h) the rate is piecewise constant: a point is where
  * the majorant's optical depth from 0 reaches that of a unit-rate process, found by walking
  * the segments as pbrt-v4's SampleT_maj walks its DDA, one uniform per point, so that the
- * draws of a sample do not depend on how many segments its flights cross. */
+ * draws of a sample do not depend on how many segments its flights cross.
+ *
+ * Estimators see such a ray as the homogeneous problem it maps to (tl_segment_view): the
+ * coordinate y = (majorant depth to x) / Lambda, Lambda the majorant's whole depth, turns the
+ * collisions into a process of constant rate Lambda on [0, 1], and int (mu - mu_c,i) dx into
+ * int mu' dy with mu' = Lambda (mu - mu_c,i) / mubar_i. Every estimator then runs on segments
+ * unchanged, with mubar Lambda and control 0 (the host scales by exp(-sum_i mu_c,i |i|)); an
+ * estimator's own points are taken as values of y and placed on the ray by the same walk. */
 typedef struct {
     tl_u32 sampling;    /* TL_SAMPLING_TRACKING or TL_SAMPLING_POISSON */
     tl_vuint remaining; /* Poisson: points still to come */
@@ -19,6 +26,7 @@ typedef struct {
     tl_real step_scale; /* 1 / mubar */
     const tl_profile *profile;
     tl_vuint segment;    /* with segments: the last point's */
+    tl_vreal depth;      /* with segments: the majorant's optical depth from 0 to it */
     tl_real total_depth; /* with segments: the majorant's optical depth over [0, 1] */
 } tl_process;
 
@@ -79,6 +87,7 @@ TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
     p->x = (tl_real)0;
     p->profile = profile;
     p->segment = 0u;
+    p->depth = (tl_real)0;
     p->total_depth = (tl_real)0;
     for (tl_u32 i = 0; i < profile->segment_count; i++)
         p->total_depth +=
@@ -115,10 +124,11 @@ TL_FUNC tl_real tl_segment_advance(const tl_profile *p, tl_real x, tl_u32 *s, tl
  * Poisson count used up) and the rest of the block's draws are not theirs to walk. */
 TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
 {
-    tl_real at[TL_LANES], draw[TL_LANES];
+    tl_real at[TL_LANES], draw[TL_LANES], depth[TL_LANES];
     tl_u32 segment[TL_LANES], walks[TL_LANES];
     TL_VSTORE(p->x, at);
     TL_VSTORE(u, draw);
+    TL_VSTORE(p->depth, depth);
     TL_VSTORE(p->segment, segment);
     TL_VSTORE(TL_ONES(TL_IMASK(live)), walks);
     for (int i = 0; i < TL_LANES; i++) {
@@ -126,32 +136,72 @@ TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
             continue;
         if (p->sampling == TL_SAMPLING_POISSON) {
             segment[i] = 0u;
-            at[i] =
-                tl_segment_advance(p->profile, (tl_real)0, &segment[i], draw[i] * p->total_depth);
+            depth[i] = draw[i] * p->total_depth;
+            at[i] = tl_segment_advance(p->profile, (tl_real)0, &segment[i], depth[i]);
         } else {
-            at[i] = tl_segment_advance(p->profile, at[i], &segment[i], -TL_LOG(draw[i]));
+            tl_real step = -TL_LOG(draw[i]);
+            depth[i] += step;
+            at[i] = tl_segment_advance(p->profile, at[i], &segment[i], step);
         }
     }
     p->segment = TL_VLOAD(segment);
+    p->depth = TL_VLOAD(depth);
     return TL_VLOAD(at);
 }
 
-/* mu at the lanes' last points as the estimator sees it with segments: the residual
- * (mu - mu_c,i) / mubar_i of the point's segment i, for an estimator run with mubar 1 and
- * mu_c 0, whose update then is the segment's. Lanes past the last segment get 0. */
-TL_FUNC tl_vreal tl_segment_residual(const tl_process *p, tl_vreal mu)
+/* An estimator's own points y (fractions of the majorant's depth) placed on the ray, lane
+ * by lane for the lanes in `live`: the walk goes on from the lane's last point where y lies
+ * beyond it (a comb's points come in order) and starts from 0 otherwise. */
+TL_FUNC tl_vreal tl_segment_place(tl_process *p, tl_vmask live, tl_vreal y)
+{
+    tl_real at[TL_LANES], target[TL_LANES], depth[TL_LANES];
+    tl_u32 segment[TL_LANES], walks[TL_LANES];
+    TL_VSTORE(p->x, at);
+    TL_VSTORE(y * p->total_depth, target);
+    TL_VSTORE(p->depth, depth);
+    TL_VSTORE(p->segment, segment);
+    TL_VSTORE(TL_ONES(TL_IMASK(live)), walks);
+    for (int i = 0; i < TL_LANES; i++) {
+        if (!walks[i])
+            continue;
+        if (!(target[i] >= depth[i])) {
+            at[i] = depth[i] = (tl_real)0;
+            segment[i] = 0u;
+        }
+        at[i] = tl_segment_advance(p->profile, at[i], &segment[i], target[i] - depth[i]);
+        depth[i] = target[i];
+    }
+    p->x = TL_VLOAD(at);
+    p->segment = TL_VLOAD(segment);
+    p->depth = TL_VLOAD(depth);
+    return p->x;
+}
+
+/* The lanes' last points as the estimator sees them with segments (the homogeneous problem
+ * above): y = depth / Lambda in *x and mu' = Lambda (mu - mu_c,i) / mubar_i in *mu, i the
+ * point's segment. Lanes past the last segment get mu' = 0. */
+TL_FUNC void tl_segment_view(const tl_process *p, tl_vreal *x, tl_vreal *mu)
 {
     tl_real value[TL_LANES];
     tl_u32 segment[TL_LANES];
-    TL_VSTORE(mu, value);
+    TL_VSTORE(*mu, value);
     TL_VSTORE(p->segment, segment);
     for (int i = 0; i < TL_LANES; i++) {
         tl_u32 s = segment[i];
-        value[i] = s < p->profile->segment_count
-                       ? (value[i] - p->profile->segment_control[s]) / p->profile->segment_rate[s]
-                       : (tl_real)0;
+        value[i] = s < p->profile->segment_count ? (value[i] - p->profile->segment_control[s]) /
+                                                       p->profile->segment_rate[s] * p->total_depth
+                                                 : (tl_real)0;
     }
-    return TL_VLOAD(value);
+    *mu = TL_VLOAD(value);
+    *x = p->depth / p->total_depth;
+}
+
+/* Puts the walk of the lanes in `lanes` back to the start of the ray (a fresh sample). */
+TL_FUNC void tl_segment_restart(tl_process *p, tl_vmask lanes)
+{
+    p->x = lanes ? (tl_real)0 : p->x;
+    p->depth = lanes ? (tl_real)0 : p->depth;
+    p->segment = TL_IMASK(lanes) ? 0u : p->segment;
 }
 
 /* Starts a fresh sample on the lanes in `lanes`. */
@@ -164,8 +214,7 @@ TL_FUNC void tl_process_start(tl_process *p, tl_vmask lanes, const TL_GLOBAL tl_
             tl_poisson_count(config, thresholds, lanes, sample_low, sample_high, seed, stream);
         p->remaining = TL_IMASK(lanes) ? fresh : p->remaining;
     } else {
-        p->x = lanes ? (tl_real)0 : p->x;
-        p->segment = TL_IMASK(lanes) ? 0u : p->segment;
+        tl_segment_restart(p, lanes);
     }
 }
 

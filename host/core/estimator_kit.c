@@ -5,6 +5,26 @@
 #include <stdlib.h>
 #include <string.h>
 
+struct kernel_view process_kernel_view(const struct estimator_context *ctx, double mubar,
+                                       double mu_c)
+{
+    const struct profile *p = ctx->profile;
+    if (!p->segment_count)
+        return (struct kernel_view){mubar, mu_c, p->mu_min, p->mu_max};
+    struct kernel_view v = {mubar, 0.0, INFINITY, -INFINITY};
+    for (int i = 0; i < p->segment_count; i++) {
+        double rate = p->segment_rate[i], lo, hi;
+        if (!(rate > 0.0))
+            continue; /* no point lies where the majorant is 0 */
+        segment_mu_range(p, i, &lo, &hi);
+        v.mu_lo = fmin(v.mu_lo, mubar * (lo - p->segment_control[i]) / rate);
+        v.mu_hi = fmax(v.mu_hi, mubar * (hi - p->segment_control[i]) / rate);
+    }
+    if (v.mu_lo > v.mu_hi) /* no majorant anywhere: no point either */
+        v.mu_lo = v.mu_hi = 0.0;
+    return v;
+}
+
 double minus_mu_c(const double *params)
 {
     return -params[1];

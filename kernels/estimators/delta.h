@@ -60,15 +60,14 @@ static double delta_clamped_mu(double mu, const void *data)
     return fmin(mu, *(const double *)data);
 }
 
-/* With majorant segments the driver hands the estimator each point's mu / mubar_i, so the
- * kernel runs with mubar 1. */
+/* With majorant segments parameter 0 is their depth Lambda, the homogeneous problem's rate
+ * (core/estimator_kit.h). */
 static void delta_kernel_params(const struct estimator_context *ctx, const double *params,
                                 unsigned sampling, double out[ESTIMATOR_MAX_PARAMS])
 {
-    (void)sampling;
-    int segmented = ctx->profile->segment_count > 0;
-    out[0] = segmented ? 1.0 : params[0];
-    out[1] = segmented ? 1.0 : 1.0 / params[0];
+    (void)ctx, (void)sampling;
+    out[0] = params[0];
+    out[1] = 1.0 / params[0];
 }
 
 /* The walk looks up mu at every tentative collision until it is absorbed, at the rate

@@ -67,16 +67,14 @@ static double rrt_residual_moment(const struct profile *p, double mu_c, int j)
     return sum;
 }
 
-/* With majorant segments the driver hands the estimator each point's residual
- * (mu - mu_c,i) / mubar_i, so the kernel runs with mubar 1 and mu_c 0. */
+/* With majorant segments the kernel runs the homogeneous problem (core/estimator_kit.h). */
 static void rrt_kernel_params(const struct estimator_context *ctx, const double *params,
                               unsigned sampling, double out[ESTIMATOR_MAX_PARAMS])
 {
     (void)sampling;
-    int segmented = ctx->profile->segment_count > 0;
-    out[0] = segmented ? 1.0 : params[0];
-    out[1] = segmented ? 0.0 : params[1];
-    out[2] = segmented ? 1.0 : 1.0 / params[0];
+    out[0] = params[0];
+    out[1] = process_kernel_view(ctx, params[0], params[1]).mu_c;
+    out[2] = 1.0 / params[0];
 }
 
 static double rrt_expected_points(const struct estimator_context *ctx, const double *params,
@@ -96,28 +94,15 @@ static double rrt_segment_steps(const struct estimator_context *ctx, const doubl
                                            : segment_steps_through(ctx->profile);
 }
 
-/* The largest |1 - (mu - mu_c) / mubar| for mu in [lo, hi] (at one of its ends). */
-static double rrt_largest_factor(double lo, double hi, double mubar, double mu_c)
-{
-    return fmax(fabs(1.0 - (lo - mu_c) / mubar), fabs(1.0 - (hi - mu_c) / mubar));
-}
-
-/* |weight| <= F^K with F the largest factor: over the profile's mu, or with segments over
- * each segment's own mu at its own constants (a point in segment i sees only that mu; the
- * profile's whole range at a small cell's majorant would bound factors no point has). */
+/* |weight| <= F^K with F the largest |1 - (mu - mu_c) / mubar| over the mu the kernel sees
+ * (with segments each segment's own mu at its own constants: the profile's whole range at a
+ * small cell's majorant would bound factors no point has), at one end of their range. */
 static double rrt_log_weight_bound(const struct estimator_context *ctx, const double *params,
                                    double points)
 {
-    const struct profile *p = ctx->profile;
+    struct kernel_view v = process_kernel_view(ctx, params[0], params[1]);
     double f =
-        p->segment_count ? 0.0 : rrt_largest_factor(p->mu_min, p->mu_max, params[0], params[1]);
-    for (int i = 0; i < p->segment_count; i++) {
-        if (!(p->segment_rate[i] > 0.0))
-            continue; /* no collisions where the majorant is 0 */
-        double lo, hi;
-        segment_mu_range(p, i, &lo, &hi);
-        f = fmax(f, rrt_largest_factor(lo, hi, p->segment_rate[i], p->segment_control[i]));
-    }
+        fmax(fabs(1.0 - (v.mu_lo - v.mu_c) / v.mubar), fabs(1.0 - (v.mu_hi - v.mu_c) / v.mubar));
     return f > 1.0 ? points * log(f) : 0.0;
 }
 
