@@ -30,7 +30,7 @@ fi
 
 # Equal rows (the cloud's minorant is 0, so control min is none): one best, the first.
 if "$TRACKLAB" sweep -q --volume cloud --density-scale 3 --size 4x4 --samples 1024 \
-    --control none,min --estimators weighted-delta --csv tie.csv &&
+    --majorant-grid 1 --control none,min --estimators weighted-delta --csv tie.csv &&
     [ "$(csv_columns tie.csv control best | tr '\n' ' ')" = "none 1 min 0 " ] &&
     [ "$(csv_columns tie.csv error | sort -u | wc -l)" -eq 1 ]; then
     pass

@@ -1,14 +1,16 @@
 /* The walk through majorant segments costs what the host predicts: the kernel's driver,
  * built here in double with every iteration of its segment walk counted
- * (TL_SEGMENT_STEP, kernels/tl_process.h), runs RRT (tracking and Poisson sampling) and
- * delta tracking on profiles with segments (one of majorant 0), and the mean count per
- * sample agrees with estimator_segment_steps within 5 standard errors of the measured mean
- * (from the spread of chunk totals: a false alarm below 1e-6 per check), while each
- * expectation also equals the same sum computed here directly from the segments, with the
- * transmittance to each segment's end integrated exactly on the knots (mu is linear
- * between them). A walk that ran on past a delta collision, or past a Poisson count, or
- * an expectation that counted the segments reached instead of crossed, is many standard
- * errors off. */
+ * (TL_SEGMENT_STEP, kernels/tl_process.h), runs the estimators that walk segments on
+ * profiles with segments (one of majorant 0), and the mean count per sample agrees with
+ * estimator_segment_steps within 5 standard errors of the measured mean (from the spread of
+ * chunk totals: a false alarm below 1e-6 per check), while the expectations of RRT's and
+ * delta tracking's walks (and weighted delta tracking's where it is delta tracking) also
+ * equal the same sums computed here directly from the segments, with the transmittance to
+ * each segment's end integrated exactly on the knots (mu is linear between them). A walk
+ * that ran on past a delta collision, or past a Poisson count, or an expectation that
+ * counted the segments reached instead of crossed, is many standard errors off. The same
+ * runs hold the host build's estimates on segments to their closed forms: each mean within 5
+ * standard errors, each sample variance within 5 predicted sd where that is close to normal. */
 #define TL_DOUBLE 1
 #include "check.h"
 #include "cl/kernel_data.h"
@@ -26,6 +28,9 @@ static long segment_steps; /* the driver's walk iterations since the last reset 
 #include "../kernels/tl_driver.h"
 #undef TL_DRIVER_NAME
 #define TL_DRIVER_NAME delta
+#include "../kernels/tl_driver.h"
+#undef TL_DRIVER_NAME
+#define TL_DRIVER_NAME weighted_delta
 #include "../kernels/tl_driver.h"
 #undef TL_DRIVER_NAME
 
@@ -95,10 +100,17 @@ static void direct_steps(const struct profile *p, double out[3])
     }
 }
 
-/* Runs CHUNKS chunks of the configuration with the instrumented driver; the mean steps per
- * sample and its standard error. */
+/* What CHUNKS chunks of a configuration measured: the walk's steps per sample and the
+ * estimate's mean, each with its standard error (from the spread of chunk totals), the
+ * sample variance, and the closed forms. */
+struct measured {
+    double steps, steps_se, mean, mean_se, variance;
+    struct estimator_reference reference;
+};
+
+/* Runs CHUNKS chunks of the configuration with the instrumented driver. */
 static void measure(const struct estimator *e, chunk_function run_chunk, const struct profile *p,
-                    unsigned sampling, double *mean, double *se)
+                    unsigned sampling, struct measured *out)
 {
     struct run_definition run = {0};
     run.estimator = e;
@@ -123,55 +135,100 @@ static void measure(const struct estimator *e, chunk_function run_chunk, const s
     const tl_config *record = (const tl_config *)c->records;
     tl_profile profile = tl_profile_at(p->kind, record->knot_count, record->segment_count,
                                        (const tl_real *)c->profile + record->profile_first);
-    double sum = 0.0, squares = 0.0;
+    const struct config_setup *config = &setup.configs[0];
+    double scale = exp(config->log_scale), n = (double)CHUNKS * TL_CHUNK_SAMPLES;
+    double steps = 0.0, step_squares = 0.0, mean = 0.0, mean_squares = 0.0, d = 0.0, d2 = 0.0;
+    double finite = 0.0;
     for (int k = 0; k < CHUNKS; k++) {
         tl_chunk chunk;
         segment_steps = 0;
         run_chunk(&chunk, record, &profile, setup.poisson.words, run.seed, run.stream, sampling,
                   (tl_u64)k * TL_CHUNK_SAMPLES, TL_CHUNK_SAMPLES);
+        finite += chunk.count;
         double per_sample = (double)segment_steps / TL_CHUNK_SAMPLES;
-        sum += per_sample;
-        squares += per_sample * per_sample;
+        double chunk_mean = scale * (record->shift + chunk.sum[0] / TL_CHUNK_SAMPLES);
+        steps += per_sample;
+        step_squares += per_sample * per_sample;
+        mean += chunk_mean;
+        mean_squares += chunk_mean * chunk_mean;
+        d += chunk.sum[0];
+        d2 += chunk.sum[1];
     }
-    *mean = sum / CHUNKS;
-    *se = sqrt(fmax(squares / CHUNKS - *mean * *mean, 0.0) / (CHUNKS - 1));
+    CHECK(finite == n, "%s: %.0f samples had no finite weight", e->name, n - finite);
+    out->steps = steps / CHUNKS;
+    out->steps_se = sqrt(fmax(step_squares / CHUNKS - out->steps * out->steps, 0.0) / (CHUNKS - 1));
+    out->mean = mean / CHUNKS;
+    out->mean_se = sqrt(fmax(mean_squares / CHUNKS - out->mean * out->mean, 0.0) / (CHUNKS - 1));
+    out->variance = scale * scale * (d2 - d * d / n) / (n - 1.0);
+    out->reference = config->reference;
     config_classes_free(classes);
     run_setup_free(&setup);
 }
 
+/* The estimate against its closed forms: the mean within 5 standard errors, and the sample
+ * variance within 5 predicted sd where the closed forms say that it is close to normal. */
+static void check_estimate(const char *name, const char *walk, const struct measured *m)
+{
+    const struct estimator_reference *r = &m->reference;
+    CHECK(fabs(m->mean - r->mean) <= 5.0 * m->mean_se,
+          "%s, %s: the mean is %.8g +- %.2g, its closed form %.8g", name, walk, m->mean, m->mean_se,
+          r->mean);
+    if (r->relsd_variance < 0.1)
+        CHECK(fabs(m->variance - r->variance) <= 5.0 * r->relsd_variance * r->variance,
+              "%s, %s: the variance is %.8g, its closed form %.8g (relsd %.2g)", name, walk,
+              m->variance, r->variance, r->relsd_variance);
+}
+
+/* A walk to check: its estimator, sampling, whether its segments keep their mean controls
+ * (else 0, as for an estimator without one), whether it needs bounding majorants, and which
+ * of direct_steps' sums it must equal (-1: none). */
+struct walk_case {
+    const char *estimator;
+    chunk_function run_chunk;
+    unsigned sampling;
+    int controls, bounding, direct;
+    const char *walk;
+};
+
 static void check_walks(const char *name, const double *mu, int n, int every, double scale)
 {
+    static const struct walk_case cases[] = {
+        {"rrt", tl_rrt_run_chunk, TL_SAMPLING_TRACKING, 1, 0, 0, "rrt tracking"},
+        {"rrt", tl_rrt_run_chunk, TL_SAMPLING_POISSON, 1, 0, 1, "rrt poisson"},
+        {"delta", tl_delta_run_chunk, TL_SAMPLING_TRACKING, 0, 1, 2, "delta tracking"},
+        /* Without controls and with bounding majorants weighted delta tracking is delta
+         * tracking; with them it is absorbed at its own rate. */
+        {"weighted-delta", tl_weighted_delta_run_chunk, TL_SAMPLING_TRACKING, 0, 1, 2,
+         "weighted delta tracking, no control"},
+        {"weighted-delta", tl_weighted_delta_run_chunk, TL_SAMPLING_TRACKING, 1, 0, -1,
+         "weighted delta tracking, mean controls"},
+    };
     struct profile p;
     segmented_profile(&p, mu, n, every, scale);
     struct estimator_context ctx = {&p, exp(-p.depth)};
-    const struct estimator *rrt = estimator_find("rrt"), *delta = estimator_find("delta");
-    struct {
-        const struct estimator *e;
-        chunk_function run_chunk;
-        unsigned sampling;
-        const char *walk;
-    } cases[] = {{rrt, tl_rrt_run_chunk, TL_SAMPLING_TRACKING, "rrt tracking"},
-                 {rrt, tl_rrt_run_chunk, TL_SAMPLING_POISSON, "rrt poisson"},
-                 {delta, tl_delta_run_chunk, TL_SAMPLING_TRACKING, "delta tracking"}};
-    double direct[3];
+    double direct[3], means[64];
     direct_steps(&p, direct);
-    for (int c = 0; c < 3; c++) {
-        if (c == 2 && scale < 1.0)
+    memcpy(means, p.segment_control, (size_t)p.segment_count * sizeof *means);
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        const struct walk_case *w = &cases[c];
+        const struct estimator *e = estimator_find(w->estimator);
+        if (w->bounding && scale < 1.0)
             continue; /* delta on segments needs bounding majorants */
-        if (c == 2)
-            for (int i = 0; i < p.segment_count; i++)
-                p.segment_control[i] = 0.0;
+        for (int i = 0; i < p.segment_count; i++)
+            p.segment_control[i] = w->controls ? means[i] : 0.0;
         double params[ESTIMATOR_MAX_PARAMS] = {0.0};
-        estimator_segment_params(cases[c].e, &p, params);
-        double predicted = estimator_segment_steps(cases[c].e, &ctx, params, cases[c].sampling);
-        CHECK(fabs(predicted - direct[c]) <= 1e-9 * direct[c],
-              "%s, %s: the host expects %.15g steps, the segments' sum is %.15g", name,
-              cases[c].walk, predicted, direct[c]);
-        double mean, se;
-        measure(cases[c].e, cases[c].run_chunk, &p, cases[c].sampling, &mean, &se);
-        CHECK(fabs(mean - predicted) <= 5.0 * se && se < 0.01 * predicted,
+        estimator_segment_params(e, &p, params);
+        double predicted = estimator_segment_steps(e, &ctx, params, w->sampling);
+        if (w->direct >= 0)
+            CHECK(fabs(predicted - direct[w->direct]) <= 1e-9 * direct[w->direct],
+                  "%s, %s: the host expects %.15g steps, the segments' sum is %.15g", name, w->walk,
+                  predicted, direct[w->direct]);
+        struct measured m;
+        measure(e, w->run_chunk, &p, w->sampling, &m);
+        CHECK(fabs(m.steps - predicted) <= 5.0 * m.steps_se && m.steps_se < 0.01 * predicted,
               "%s, %s: the kernel's walk took %.6g +- %.2g steps per sample, predicted %.6g", name,
-              cases[c].walk, mean, se, predicted);
+              w->walk, m.steps, m.steps_se, predicted);
+        check_estimate(name, w->walk, &m);
     }
     profile_free(&p);
 }

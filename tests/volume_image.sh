@@ -50,7 +50,9 @@ for path in sys.argv[1:]:
 # forms, the costs against sum_i mubar_i |segment i| (check_plane), and the sample variances
 # of many samples against the closed forms summed over the segments, within 5 predicted sd.
 for case in "rrt --majorant-grid 16 --control mean" "rrt --majorant-grid 8 --control none" \
-    "rrt --majorant-grid 32 --control min --sampling poisson" "delta --majorant-grid 16"; do
+    "rrt --majorant-grid 32 --control min --sampling poisson" "delta --majorant-grid 16" \
+    "weighted-delta --majorant-grid 16 --control mean" \
+    "weighted-delta --majorant-grid 16 --control mid --majorant-scale 0.7"; do
     # shellcheck disable=SC2086 # the case's words
     if "$TRACKLAB" render -q --estimator $case --volume cloud --density-scale 3 --size 4x4 \
         --samples 200000 --seed 3 --csv grid.csv && "$check_plane" grid.csv >check.log 2>&1 &&
@@ -58,7 +60,7 @@ for case in "rrt --majorant-grid 16 --control mean" "rrt --majorant-grid 8 --con
 rows = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if l[0] != "#")
         if float(r["depth"]) > 0.0]
 assert rows, "no ray met density"
-if "rrt" in sys.argv[2]:
+if sys.argv[2].split()[0] in ("rrt", "weighted-delta"):
     for r in rows:
         var, ref, relsd = (float(r[k]) for k in ("variance", "ref_variance", "ref_relsd_variance"))
         assert relsd < 0.1 and abs(var - ref) <= 5 * relsd * ref, (r["ix"], r["iy"], var, ref, relsd)

@@ -210,8 +210,10 @@ double profile_integrate(const struct profile *p, mu_function f, const void *dat
     return total;
 }
 
-void profile_grid_split(const struct profile *p, const double *breaks, int break_count,
-                        struct profile_grid *out)
+/* The split of profile_grid_split; with per_segment set, panel by panel the break_count
+ * breaks of the panel's majorant segment (panels never straddle a segment boundary). */
+static void split_grid(const struct profile *p, const double *breaks, int break_count,
+                       int per_segment, struct profile_grid *out)
 {
     const struct profile_grid *grid = &p->grid;
     memset(out, 0, sizeof *out);
@@ -224,9 +226,13 @@ void profile_grid_split(const struct profile *p, const double *breaks, int break
         tl_runtime_error("out of memory for the profile's quadrature");
     int count = 0;
     out->edges[count++] = 0.0;
-    for (int panel = 0; panel < grid->panel_count; panel++) {
+    for (int panel = 0, segment = 0; panel < grid->panel_count; panel++) {
+        while (per_segment && segment + 1 < p->segment_count &&
+               grid->edges[panel] >= p->segment_z[segment + 1])
+            segment++;
+        const double *own = per_segment ? breaks + (size_t)segment * break_count : breaks;
         double at[MAX_BREAK_SPLITS];
-        int crossings = panel_crossings(p, panel, breaks, break_count, at), pieces = 0;
+        int crossings = panel_crossings(p, panel, own, break_count, at), pieces = 0;
         if ((size_t)(count + crossings + 1) > capacity) {
             capacity = 2 * capacity + (size_t)crossings;
             out->edges = realloc(out->edges, capacity * sizeof *out->edges);
@@ -257,6 +263,18 @@ void profile_grid_split(const struct profile *p, const double *breaks, int break
         memcpy(out->g + to, grid->g + from, GRID_POINTS * sizeof *out->g);
     }
     free(source);
+}
+
+void profile_grid_split(const struct profile *p, const double *breaks, int break_count,
+                        struct profile_grid *out)
+{
+    split_grid(p, breaks, break_count, 0, out);
+}
+
+void profile_grid_split_segments(const struct profile *p, const double *breaks, int per_segment,
+                                 struct profile_grid *out)
+{
+    split_grid(p, breaks, per_segment, 1, out);
 }
 
 double profile_grid_running_integral(const struct profile_grid *grid, const double *values,

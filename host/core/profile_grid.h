@@ -43,6 +43,11 @@ double profile_running_integral(const struct profile *profile, const double *val
 void profile_grid_split(const struct profile *profile, const double *breaks, int break_count,
                         struct profile_grid *out);
 
+/* profile_grid_split with breaks of their own in each majorant segment (core/profile.h):
+ * breaks[per_segment * i .. per_segment * (i + 1) - 1] split the panels of segment i. */
+void profile_grid_split_segments(const struct profile *profile, const double *breaks,
+                                 int per_segment, struct profile_grid *out);
+
 /* The running integrals of profile_running_integral on another grid. */
 double profile_grid_running_integral(const struct profile_grid *grid, const double *values,
                                      double *running);

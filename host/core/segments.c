@@ -1,6 +1,9 @@
 #include "core/segments.h"
 
+#include "core/fail.h"
+
 #include <math.h>
+#include <stdlib.h>
 
 static double *stats_of(const struct profile *p, int i)
 {
@@ -12,9 +15,7 @@ static double segment_length(const struct profile *p, int i)
     return p->segment_z[i + 1] - p->segment_z[i];
 }
 
-/* The grid's nodes are in order and no panel straddles a boundary (boundaries are knots):
- * node k lies in the segment the walk over the nodes has reached. */
-static int node_segment(const struct profile *p, double z, int s)
+int segment_at(const struct profile *p, double z, int s)
 {
     while (s + 1 < p->segment_count && z >= p->segment_z[s + 1])
         s++;
@@ -26,7 +27,7 @@ static void measure_moments(struct profile *p)
 {
     const struct profile_grid *g = &p->grid;
     for (int k = 0, s = 0; k < g->node_count; k++) {
-        s = node_segment(p, g->z[k], s);
+        s = segment_at(p, g->z[k], s);
         double *st = stats_of(p, s);
         st[SEGMENT_MEAN] += g->weight[k] * p->scale * g->g[k];
         st[SEGMENT_SURVIVAL] += g->weight[k] * exp(-p->scale * g->running_g[k]);
@@ -39,7 +40,7 @@ static void measure_moments(struct profile *p)
         st[SEGMENT_MEAN] = length > 0.0 ? st[SEGMENT_MEAN] / length : 0.0;
     }
     for (int k = 0, s = 0; k < g->node_count; k++) {
-        s = node_segment(p, g->z[k], s);
+        s = segment_at(p, g->z[k], s);
         double *st = stats_of(p, s), d = p->scale * g->g[k] - st[SEGMENT_MEAN];
         double w = g->weight[k] * d * d;
         st[SEGMENT_C2] += w;
@@ -158,4 +159,48 @@ double segment_steps_absorbed(const struct profile *p)
     for (int i = 0; i < p->segment_count; i++)
         crossings += stats_of(p, i)[SEGMENT_END_T];
     return crossings + segment_walk_cost(p);
+}
+
+/* The absorption rate at every node of a grid split where a crosses 0 and 1 in each segment,
+ * its running integral, and from them the lookups and the ends reached. */
+double segment_absorbed_walk(const struct profile *p, double (*absorption)(double, double),
+                             double *reached)
+{
+    int m = p->segment_count;
+    double *breaks = malloc((size_t)3 * m * sizeof *breaks);
+    if (!breaks)
+        tl_runtime_error("out of memory for the closed forms");
+    double *depth_to_end = breaks + 2 * m;
+    for (int i = 0; i < m; i++) {
+        breaks[2 * i] = p->segment_control[i];
+        breaks[2 * i + 1] = p->segment_control[i] + p->segment_rate[i];
+        depth_to_end[i] = 0.0;
+    }
+    struct profile_grid grid;
+    profile_grid_split_segments(p, breaks, 2, &grid);
+    double *rate_at = malloc((size_t)grid.node_count * 2 * sizeof *rate_at);
+    if (!rate_at)
+        tl_runtime_error("out of memory for the closed forms");
+    double *running = rate_at + grid.node_count;
+    for (int k = 0, s = 0; k < grid.node_count; k++) {
+        s = segment_at(p, grid.z[k], s);
+        double rate = p->segment_rate[s], residual = p->scale * grid.g[k] - p->segment_control[s];
+        rate_at[k] = rate > 0.0 ? absorption(residual, rate) : 0.0; /* none at rate 0 */
+        depth_to_end[s] += grid.weight[k] * rate_at[k];
+    }
+    profile_grid_running_integral(&grid, rate_at, running);
+    double cost = 0.0, depth = 0.0;
+    for (int k = 0, s = 0; k < grid.node_count; k++) {
+        s = segment_at(p, grid.z[k], s);
+        cost += grid.weight[k] * p->segment_rate[s] * exp(-running[k]);
+    }
+    *reached = 0.0;
+    for (int i = 0; i < m; i++) {
+        depth += depth_to_end[i];
+        *reached += exp(-depth);
+    }
+    free(rate_at);
+    free(breaks);
+    profile_grid_free(&grid);
+    return cost;
 }

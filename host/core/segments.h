@@ -40,6 +40,17 @@ double segment_control_depth(const struct profile *p);
  * first real collision: int rate(z) exp(-int_0^z mu) dz (the majorants bound mu). */
 double segment_walk_cost(const struct profile *p);
 
+/* The segment holding z, walking on from segment s (for points in order; no quadrature
+ * panel straddles a boundary, since boundaries are knots). */
+int segment_at(const struct profile *p, double z, int s);
+
+/* A walk at the segments' rates absorbed at rate absorption(mu - mu_c,i, mubar_i), with
+ * kinks at most where (mu - mu_c,i) / mubar_i crosses 0 and 1 (weighted delta tracking): its
+ * expected lookups int rate(z) exp(-int_0^z absorption) dz, and in *reached the expected
+ * segment ends it reaches, sum_i exp(-int_0^{z_i+1} absorption). */
+double segment_absorbed_walk(const struct profile *p, double (*absorption)(double, double),
+                             double *reached);
+
 /* Whether every segment's majorant bounds mu in it. */
 int segments_bound(const struct profile *p);
 

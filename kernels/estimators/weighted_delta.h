@@ -70,53 +70,96 @@ struct weighted_delta_case {
     double mubar, mu_c;
 };
 
-/* A_k = log E[(Y/T)^k] = mubar int (P f^k - 1 + k a) with P f^k = sign(1 - a)^k |1 - a|
+/* Adds a node's terms of the log moments below, given a and the node's weight times mubar. */
+static void weighted_delta_add_node(double a, double w, double out[4])
+{
+    if (a >= 0.0 && a <= 1.0) { /* delta tracking: small, in closed form */
+        out[0] += w * a;
+        out[1] += w * 2.0 * a;
+        out[2] += w * 3.0 * a;
+        out[3] += w * a;
+        return;
+    }
+    /* P f^k = sign(1 - a)^k |1 - a| t^(k - 1), t = |a| + |1 - a| */
+    double rest = 1.0 - a, t = fabs(a) + fabs(rest), sign = rest < 0.0 ? -1.0 : 1.0;
+    double p2 = fabs(rest) * t, p3 = sign * p2 * t, p4 = p2 * t * t;
+    out[0] += w * (p2 - 1.0 + 2.0 * a);
+    out[1] += w * (p3 - 1.0 + 3.0 * a);
+    out[2] += w * (p4 - 1.0 + 4.0 * a);
+    out[3] += w * (p4 - 4.0 * p3 + 6.0 * p2 - 3.0 + 4.0 * a);
+}
+
+/* Where a = (mu - mu_c) / mubar crosses 0 and 1 (the kinks): per segment with segments. */
+static double *weighted_delta_breaks(const struct profile *p, double mubar, double mu_c,
+                                     double single[2])
+{
+    if (!p->segment_count) {
+        single[0] = mu_c;
+        single[1] = mu_c + mubar;
+        return single;
+    }
+    double *breaks = malloc((size_t)2 * p->segment_count * sizeof *breaks);
+    if (!breaks)
+        tl_runtime_error("out of memory for the closed forms");
+    for (int i = 0; i < p->segment_count; i++) {
+        breaks[2 * i] = p->segment_control[i];
+        breaks[2 * i + 1] = p->segment_control[i] + p->segment_rate[i];
+    }
+    return breaks;
+}
+
+/* A_k = log E[(Y/T)^k] = int mubar (P f^k - 1 + k a) with P f^k = sign(1 - a)^k |1 - a|
  * (|a| + |1 - a|)^(k - 1), a = (mu - mu_c) / mubar, for k = 2, 3, 4, and A4 - 4 A3 + 6 A2;
  * in closed form where the walk is delta tracking (0 <= a <= 1), where they are small and
- * would cancel. One pass over the grid split where a crosses 0 and 1 (the kinks). */
+ * would cancel. With segments mubar and mu_c are each segment's (none from a segment of
+ * majorant 0, which no collision reaches). One pass over the grid split at the kinks. */
 static void weighted_delta_log_moments(const struct profile *p, double mubar, double mu_c,
                                        double out[4])
 {
-    double breaks[2] = {mu_c, mu_c + mubar};
+    double single[2], *breaks = weighted_delta_breaks(p, mubar, mu_c, single);
     struct profile_grid grid;
-    profile_grid_split(p, breaks, 2, &grid);
+    if (p->segment_count)
+        profile_grid_split_segments(p, breaks, 2, &grid);
+    else
+        profile_grid_split(p, breaks, 2, &grid);
     for (int j = 0; j < 4; j++)
         out[j] = 0.0;
-    for (int k = 0; k < grid.node_count; k++) {
-        double a = (p->scale * grid.g[k] - mu_c) / mubar, w = grid.weight[k] * mubar;
-        if (a >= 0.0 && a <= 1.0) { /* delta tracking: small, in closed form */
-            out[0] += w * a;
-            out[1] += w * 2.0 * a;
-            out[2] += w * 3.0 * a;
-            out[3] += w * a;
-            continue;
+    for (int k = 0, s = 0; k < grid.node_count; k++) {
+        if (p->segment_count) {
+            s = segment_at(p, grid.z[k], s);
+            mubar = p->segment_rate[s];
+            mu_c = p->segment_control[s];
+            if (!(mubar > 0.0))
+                continue;
         }
-        /* P f^k = sign(1 - a)^k |1 - a| t^(k - 1), t = |a| + |1 - a| */
-        double rest = 1.0 - a, t = fabs(a) + fabs(rest), sign = rest < 0.0 ? -1.0 : 1.0;
-        double p2 = fabs(rest) * t, p3 = sign * p2 * t, p4 = p2 * t * t;
-        out[0] += w * (p2 - 1.0 + 2.0 * a);
-        out[1] += w * (p3 - 1.0 + 3.0 * a);
-        out[2] += w * (p4 - 1.0 + 4.0 * a);
-        out[3] += w * (p4 - 4.0 * p3 + 6.0 * p2 - 3.0 + 4.0 * a);
+        weighted_delta_add_node((p->scale * grid.g[k] - mu_c) / mubar, grid.weight[k] * mubar, out);
     }
+    if (breaks != single)
+        free(breaks);
     profile_grid_free(&grid);
 }
 
 static void weighted_delta_kernel_params(const struct estimator_context *ctx, const double *params,
                                          unsigned sampling, double out[ESTIMATOR_MAX_PARAMS])
 {
-    (void)ctx, (void)sampling;
+    (void)sampling;
     out[0] = params[0];
-    out[1] = params[1];
+    out[1] = process_kernel_view(ctx, params[0], params[1]).mu_c;
     out[2] = 1.0 / params[0];
 }
 
-/* mubar (1 - P): the rate at which the walk is absorbed. */
+/* mubar (1 - P) = mubar |a| / (|a| + |1 - a|), a = residual / mubar: the rate at which the
+ * walk is absorbed. */
+static double weighted_delta_kill_rate(double residual, double mubar)
+{
+    double a = residual / mubar;
+    return mubar * fabs(a) / (fabs(a) + fabs(1.0 - a));
+}
+
 static double weighted_delta_absorption(double mu, const void *data)
 {
     const struct weighted_delta_case *c = data;
-    double a = (mu - c->mu_c) / c->mubar;
-    return c->mubar * fabs(a) / (fabs(a) + fabs(1.0 - a));
+    return weighted_delta_kill_rate(mu - c->mu_c, c->mubar);
 }
 
 /* Lookups until the walk is absorbed; the rate has kinks where a crosses 0 and 1. */
@@ -131,16 +174,29 @@ static double weighted_delta_expected_points(const struct estimator_context *ctx
                                              const double *params, unsigned sampling)
 {
     (void)sampling;
-    return weighted_delta_cost(ctx->profile, params[0], params[1]);
+    double reached;
+    return ctx->profile->segment_count
+               ? segment_absorbed_walk(ctx->profile, weighted_delta_kill_rate, &reached)
+               : weighted_delta_cost(ctx->profile, params[0], params[1]);
 }
 
-/* |factor| = |a| + |1 - a|, largest at mu_min or mu_max. */
+/* The walk stops where it is absorbed: it crosses the segment ends it reaches and places
+ * its lookups (core/segments.h). */
+static double weighted_delta_segment_steps(const struct estimator_context *ctx,
+                                           const double *params, unsigned sampling)
+{
+    (void)params, (void)sampling;
+    double reached,
+        lookups = segment_absorbed_walk(ctx->profile, weighted_delta_kill_rate, &reached);
+    return reached + lookups;
+}
+
+/* |factor| = |a| + |1 - a|, largest at one end of the range of the mu the kernel sees. */
 static double weighted_delta_log_weight_bound(const struct estimator_context *ctx,
                                               const double *params, double points)
 {
-    const struct profile *p = ctx->profile;
-    double mubar = params[0], mu_c = params[1];
-    double lo = (p->mu_min - mu_c) / mubar, hi = (p->mu_max - mu_c) / mubar;
+    struct kernel_view v = process_kernel_view(ctx, params[0], params[1]);
+    double lo = (v.mu_lo - v.mu_c) / v.mubar, hi = (v.mu_hi - v.mu_c) / v.mubar;
     double f = fmax(fabs(lo) + fabs(1.0 - lo), fabs(hi) + fabs(1.0 - hi));
     return f > 1.0 ? points * log(f) : 0.0;
 }
@@ -169,6 +225,7 @@ static const struct estimator tl_weighted_delta_estimator = {
     .marker = "s",
     .closed_forms = "mean, moments 2-4, cost",
     .unbiased = 1,
+    .segments = 1,
     .param_count = 2,
     .params = {MUBAR_PARAM, MU_C_PARAM},
     .x_param = 0,
@@ -178,6 +235,7 @@ static const struct estimator tl_weighted_delta_estimator = {
     .kernel_params = weighted_delta_kernel_params,
     .log_weight_scale = minus_mu_c,
     .expected_points = weighted_delta_expected_points,
+    .segment_steps = weighted_delta_segment_steps,
     .points_quantile = process_points_quantile,
     .cost_variance = stopping_walk_cost_variance,
     .log_weight_bound = weighted_delta_log_weight_bound,
