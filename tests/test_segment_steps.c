@@ -33,6 +33,9 @@ static long segment_steps; /* the driver's walk iterations since the last reset 
 #define TL_DRIVER_NAME weighted_delta
 #include "../kernels/tl_driver.h"
 #undef TL_DRIVER_NAME
+#define TL_DRIVER_NAME next_flight
+#include "../kernels/tl_driver.h"
+#undef TL_DRIVER_NAME
 
 #include <math.h>
 #include <stdlib.h>
@@ -105,6 +108,7 @@ static void direct_steps(const struct profile *p, double out[3])
  * sample variance, and the closed forms. */
 struct measured {
     double steps, steps_se, mean, mean_se, variance;
+    double measured_relsd; /* of the sample variance, from the sample's fourth moment */
     struct estimator_reference reference;
 };
 
@@ -137,7 +141,7 @@ static void measure(const struct estimator *e, chunk_function run_chunk, const s
                                        (const tl_real *)c->profile + record->profile_first);
     const struct config_setup *config = &setup.configs[0];
     double scale = exp(config->log_scale), n = (double)CHUNKS * TL_CHUNK_SAMPLES;
-    double steps = 0.0, step_squares = 0.0, mean = 0.0, mean_squares = 0.0, d = 0.0, d2 = 0.0;
+    double steps = 0.0, step_squares = 0.0, mean = 0.0, mean_squares = 0.0, d[4] = {0.0};
     double finite = 0.0;
     for (int k = 0; k < CHUNKS; k++) {
         tl_chunk chunk;
@@ -151,32 +155,37 @@ static void measure(const struct estimator *e, chunk_function run_chunk, const s
         step_squares += per_sample * per_sample;
         mean += chunk_mean;
         mean_squares += chunk_mean * chunk_mean;
-        d += chunk.sum[0];
-        d2 += chunk.sum[1];
+        for (int j = 0; j < 4; j++)
+            d[j] += chunk.sum[j];
     }
     CHECK(finite == n, "%s: %.0f samples had no finite weight", e->name, n - finite);
     out->steps = steps / CHUNKS;
     out->steps_se = sqrt(fmax(step_squares / CHUNKS - out->steps * out->steps, 0.0) / (CHUNKS - 1));
     out->mean = mean / CHUNKS;
     out->mean_se = sqrt(fmax(mean_squares / CHUNKS - out->mean * out->mean, 0.0) / (CHUNKS - 1));
-    out->variance = scale * scale * (d2 - d * d / n) / (n - 1.0);
+    double o = d[0] / n, m2 = d[1] / n - o * o; /* central moments of d, about its mean o */
+    double m4 = d[3] / n - 4.0 * o * d[2] / n + 6.0 * o * o * d[1] / n - 3.0 * o * o * o * o;
+    out->variance = scale * scale * m2 * n / (n - 1.0);
+    out->measured_relsd = sqrt(fmax(m4 - m2 * m2 * (n - 3.0) / (n - 1.0), 0.0) / n) / m2;
     out->reference = config->reference;
     config_classes_free(classes);
     run_setup_free(&setup);
 }
 
 /* The estimate against its closed forms: the mean within 5 standard errors, and the sample
- * variance within 5 predicted sd where the closed forms say that it is close to normal. */
+ * variance within 5 sd where it is close to normal, its sd predicted by the closed forms or,
+ * where they have no fourth moment, by the sample's (as tests/check_plane.c does). */
 static void check_estimate(const char *name, const char *walk, const struct measured *m)
 {
     const struct estimator_reference *r = &m->reference;
     CHECK(fabs(m->mean - r->mean) <= 5.0 * m->mean_se,
           "%s, %s: the mean is %.8g +- %.2g, its closed form %.8g", name, walk, m->mean, m->mean_se,
           r->mean);
-    if (r->relsd_variance < 0.1)
-        CHECK(fabs(m->variance - r->variance) <= 5.0 * r->relsd_variance * r->variance,
+    double relsd = isnan(r->relsd_variance) ? m->measured_relsd : r->relsd_variance;
+    if (relsd < 0.1 && isfinite(r->variance))
+        CHECK(fabs(m->variance - r->variance) <= 5.0 * relsd * r->variance,
               "%s, %s: the variance is %.8g, its closed form %.8g (relsd %.2g)", name, walk,
-              m->variance, r->variance, r->relsd_variance);
+              m->variance, r->variance, relsd);
 }
 
 /* A walk to check: its estimator, sampling, whether its segments keep their mean controls
@@ -202,6 +211,9 @@ static void check_walks(const char *name, const double *mu, int n, int every, do
          "weighted delta tracking, no control"},
         {"weighted-delta", tl_weighted_delta_run_chunk, TL_SAMPLING_TRACKING, 1, 0, -1,
          "weighted delta tracking, mean controls"},
+        /* Next flight walks the whole ray, as RRT does. */
+        {"next-flight", tl_next_flight_run_chunk, TL_SAMPLING_TRACKING, 1, 0, 0,
+         "next-flight tracking"},
     };
     struct profile p;
     segmented_profile(&p, mu, n, every, scale);

@@ -48,23 +48,28 @@ for path in sys.argv[1:]:
 # Majorant grids: each ray tracked through its segments of the grid's cells (pbrt-v4's DDA),
 # every segment with its own majorant and control. The means against T and the closed
 # forms, the costs against sum_i mubar_i |segment i| (check_plane), and the sample variances
-# of many samples against the closed forms summed over the segments, within 5 predicted sd.
+# of many samples against the closed forms summed over the segments, within 5 sd (predicted
+# by the closed forms, or by the sample's fourth moment where they have none).
 for case in "rrt --majorant-grid 16 --control mean" "rrt --majorant-grid 8 --control none" \
     "rrt --majorant-grid 32 --control min --sampling poisson" "delta --majorant-grid 16" \
     "weighted-delta --majorant-grid 16 --control mean" \
-    "weighted-delta --majorant-grid 16 --control mid --majorant-scale 0.7"; do
+    "weighted-delta --majorant-grid 16 --control mid --majorant-scale 0.7" \
+    "next-flight --majorant-grid 16 --control mean" \
+    "next-flight --majorant-grid 8 --control none --majorant-scale 0.8"; do
     # shellcheck disable=SC2086 # the case's words
     if "$TRACKLAB" render -q --estimator $case --volume cloud --density-scale 3 --size 4x4 \
         --samples 200000 --seed 3 --csv grid.csv && "$check_plane" grid.csv >check.log 2>&1 &&
-        python3 -c 'import csv, sys
+        python3 -c 'import csv, math, sys
 rows = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if l[0] != "#")
         if float(r["depth"]) > 0.0]
 assert rows, "no ray met density"
-if sys.argv[2].split()[0] in ("rrt", "weighted-delta"):
-    for r in rows:
-        var, ref, relsd = (float(r[k]) for k in ("variance", "ref_variance", "ref_relsd_variance"))
-        assert relsd < 0.1 and abs(var - ref) <= 5 * relsd * ref, (r["ix"], r["iy"], var, ref, relsd)
-' grid.csv "$case"; then
+for r in rows:
+    var, ref, relsd = (float(r[k]) for k in ("variance", "ref_variance", "ref_relsd_variance"))
+    if math.isnan(ref):
+        continue  # no closed-form variance
+    relsd = relsd if math.isfinite(relsd) else float(r["relsd_variance"])
+    assert relsd < 0.1 and abs(var - ref) <= 5 * relsd * ref, (r["ix"], r["iy"], var, ref, relsd)
+' grid.csv; then
         pass
     else
         fail "$case: $(tail -n 3 check.log)"
