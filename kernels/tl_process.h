@@ -149,6 +149,17 @@ TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
     return TL_VLOAD(at);
 }
 
+/* The end of the last segment with a majorant, and that segment in *s: where an own point
+ * at y = 1 lies (the walk crosses a segment whose depth it reaches, and so runs past the
+ * ray's end there, as it may by rounding just below). */
+TL_FUNC tl_real tl_segment_last_point(const tl_profile *p, tl_u32 *s)
+{
+    *s = p->segment_count - 1u;
+    while (*s > 0u && !(p->segment_rate[*s] > (tl_real)0))
+        *s -= 1u;
+    return p->segment_z[*s + 1u];
+}
+
 /* An estimator's own points y (fractions of the majorant's depth) placed on the ray, lane
  * by lane for the lanes in `live`: the walk goes on from the lane's last point where y lies
  * beyond it (a comb's points come in order) and starts from 0 otherwise. */
@@ -169,6 +180,8 @@ TL_FUNC tl_vreal tl_segment_place(tl_process *p, tl_vmask live, tl_vreal y)
             segment[i] = 0u;
         }
         at[i] = tl_segment_advance(p->profile, at[i], &segment[i], target[i] - depth[i]);
+        if (segment[i] >= p->profile->segment_count)
+            at[i] = tl_segment_last_point(p->profile, &segment[i]);
         depth[i] = target[i];
     }
     p->x = TL_VLOAD(at);

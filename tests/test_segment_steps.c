@@ -36,6 +36,9 @@ static long segment_steps; /* the driver's walk iterations since the last reset 
 #define TL_DRIVER_NAME next_flight
 #include "../kernels/tl_driver.h"
 #undef TL_DRIVER_NAME
+#define TL_DRIVER_NAME power_series
+#include "../kernels/tl_driver.h"
+#undef TL_DRIVER_NAME
 
 #include <math.h>
 #include <stdlib.h>
@@ -214,6 +217,11 @@ static void check_walks(const char *name, const double *mu, int n, int every, do
         /* Next flight walks the whole ray, as RRT does. */
         {"next-flight", tl_next_flight_run_chunk, TL_SAMPLING_TRACKING, 1, 0, 0,
          "next-flight tracking"},
+        /* The power series' Poisson orders are RRT's Poisson points; its cmf orders are its
+         * own points, uniform in the majorant's depth. */
+        {"power-series", tl_power_series_run_chunk, TL_SAMPLING_POISSON, 1, 0, 1,
+         "power series, poisson"},
+        {"power-series", tl_power_series_run_chunk, TL_SAMPLING_OWN, 1, 0, -1, "power series, cmf"},
     };
     struct profile p;
     segmented_profile(&p, mu, n, every, scale);

@@ -153,6 +153,17 @@ double segment_steps_uniform(const struct profile *p)
     return steps;
 }
 
+double segment_steps_own_uniform(const struct profile *p, double points)
+{
+    double total = segment_rate_depth(p), depth = 0.0, steps = points;
+    for (int i = 0; i < p->segment_count; i++) {
+        depth += p->segment_rate[i] * segment_length(p, i);
+        double b = depth / total;
+        steps += (1.0 - b) + (points - 1.0) * 0.5 * (1.0 - b * b);
+    }
+    return steps;
+}
+
 double segment_steps_absorbed(const struct profile *p)
 {
     double crossings = 0.0;

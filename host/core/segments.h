@@ -72,4 +72,11 @@ double segment_steps_through(const struct profile *p);
 double segment_steps_uniform(const struct profile *p);
 double segment_steps_absorbed(const struct profile *p);
 
+/* The same for an estimator's own points (tl_segment_place), `points` of them a sample (at
+ * least 1), each independent and uniform in the majorant's depth (the power series' orders):
+ * a point walks on from the one before where it lies beyond it, else from 0, so the end of
+ * segment i, at depth fraction b_i, is crossed with probability 1 - b_i by the first point
+ * and (1 - b_i^2) / 2 by each later one (by the first of an independent pair, or from 0). */
+double segment_steps_own_uniform(const struct profile *p, double points);
+
 #endif

@@ -109,13 +109,16 @@ static double power_series_threshold(const double *params)
     return params[2];
 }
 
+/* With majorant segments the kernel runs the homogeneous problem (core/estimator_kit.h):
+ * lambda is the majorant's depth Lambda and the uniform points lie in its coordinate, so
+ * that a factor is Lambda - mu' = Lambda (1 - (mu - mu_c,i) / mubar_i), the integrand over
+ * the density mubar_i / Lambda of a point at the segments' rates. */
 static void power_series_kernel_params(const struct estimator_context *ctx, const double *params,
                                        unsigned sampling, double out[ESTIMATOR_MAX_PARAMS])
 {
-    (void)ctx;
     double lambda = params[0];
     out[0] = lambda;
-    out[1] = params[1];
+    out[1] = process_kernel_view(ctx, lambda, params[1]).mu_c;
     if (sampling == TL_SAMPLING_POISSON) {
         out[2] = 1.0 / lambda;
         out[3] = 0.0;
@@ -163,6 +166,17 @@ static double power_series_cost_variance(const struct estimator_context *ctx, co
     return square - mean * mean;
 }
 
+/* Poisson orders walk as RRT's Poisson points do; cmf's uniform points each walk on from the
+ * one before where they lie beyond it (core/segments.h). */
+static double power_series_segment_steps(const struct estimator_context *ctx, const double *params,
+                                         unsigned sampling)
+{
+    return sampling == TL_SAMPLING_POISSON
+               ? segment_steps_uniform(ctx->profile)
+               : segment_steps_own_uniform(ctx->profile,
+                                           power_series_expected_points(ctx, params, sampling));
+}
+
 static double power_series_points_quantile(const struct estimator_context *ctx,
                                            const double *params, unsigned sampling)
 {
@@ -172,13 +186,14 @@ static double power_series_points_quantile(const struct estimator_context *ctx,
 }
 
 /* Term j is at most exp(-lambda) G^j / j! while fixed and gains G / lambda per kept term
- * after, G the largest |lambda + mu_c - mu|; the sum of K + 1 such terms. */
+ * after, G the largest |lambda + mu_c - mu| over the mu the kernel sees; the sum of K + 1
+ * such terms. */
 static double power_series_log_weight_bound(const struct estimator_context *ctx,
                                             const double *params, double points)
 {
-    const struct profile *p = ctx->profile;
-    double lambda = params[0], mu_c = params[1];
-    double g = fmax(fabs(lambda + mu_c - p->mu_min), fabs(lambda + mu_c - p->mu_max));
+    double lambda = params[0];
+    struct kernel_view v = process_kernel_view(ctx, lambda, params[1]);
+    double g = fmax(fabs(lambda + v.mu_c - v.mu_lo), fabs(lambda + v.mu_c - v.mu_hi));
     int fixed = power_series_fixed_terms(lambda, power_series_threshold(params));
     double log_term = -lambda, largest = -lambda;
     for (int j = 1; j <= (int)points; j++) {
@@ -186,6 +201,24 @@ static double power_series_log_weight_bound(const struct estimator_context *ctx,
         largest = fmax(largest, log_term);
     }
     return fmax(largest, 0.0) + log(points + 1.0);
+}
+
+/* C2 = int (g - G1)^2 of g = lambda + mu_c - mu at a uniform point: the central second
+ * moment of mu, or with segments that of the homogeneous problem's mu' = Lambda (mu -
+ * mu_c,i) / mubar_i over y, sum_i (Lambda / mubar_i) int_i (mu - mu_c,i - D mubar_i /
+ * Lambda)^2 with D = int mu' = tau - sum_i mu_c,i |i| (lambda is Lambda there). */
+static double power_series_spread(const struct profile *p, double lambda, double mu_c)
+{
+    if (!p->segment_count)
+        return p->central[2];
+    double mean = p->depth - mu_c, c2 = 0.0;
+    for (int i = 0; i < p->segment_count; i++) {
+        double rate = p->segment_rate[i];
+        if (rate > 0.0) /* no point lies where the majorant is 0 */
+            c2 += lambda / rate *
+                  segment_moment(p, i, p->segment_control[i] + mean * rate / lambda, 2);
+    }
+    return c2;
 }
 
 /* M_m = E[1 + Y_{m+1} (1 + Y_{m+2} (...))] = sum_k G1^k m! / (m + k)! = 1F1(1; m + 1; G1), the
@@ -219,7 +252,8 @@ static double power_series_tail_mean(int m, double g1, long *steps)
 static double power_series_cmf_log_moment2(const struct profile *p, double lambda, double mu_c,
                                            int fixed, long *steps)
 {
-    double g1 = lambda + mu_c - p->depth, c2 = p->central[2], g2 = g1 * g1 + c2;
+    double g1 = lambda + mu_c - p->depth, c2 = power_series_spread(p, lambda, mu_c);
+    double g2 = g1 * g1 + c2;
     if (!(g2 > 0.0))
         return 0.0;
     double log_product = 0.0, log_sum = -INFINITY, largest = -INFINITY;
@@ -253,7 +287,8 @@ static double power_series_closed_form_work(const struct estimator_context *ctx,
     if (sampling == TL_SAMPLING_POISSON)
         return 0.0;
     double lambda = params[0], mu_c = params[1];
-    double g1 = lambda + mu_c - ctx->profile->depth, g2 = g1 * g1 + ctx->profile->central[2];
+    double g1 = lambda + mu_c - ctx->profile->depth;
+    double g2 = g1 * g1 + power_series_spread(ctx->profile, lambda, mu_c);
     double fixed = lambda + 10.0 * sqrt(lambda) + 10.0;
     double peak = sqrt(2.0 * g2) <= lambda ? sqrt(2.0 * g2) : 2.0 * g2 / lambda;
     double terms = fmax(fixed, peak) + 100.0;
@@ -288,6 +323,7 @@ static const struct estimator tl_power_series_estimator = {
     .marker = "v",
     .closed_forms = "mean, variance, cost (sampling poisson: those of rrt)",
     .unbiased = 1,
+    .segments = 1,
     .param_count = 3,
     /* mubar up to 1e7, not MUBAR_PARAM's 1e15: planning walks the orders one by one (the
      * fixed orders D, about mubar of them, and the weight bound over the point cap), so
@@ -304,6 +340,7 @@ static const struct estimator tl_power_series_estimator = {
     .kernel_params = power_series_kernel_params,
     .log_weight_scale = minus_mu_c,
     .expected_points = power_series_expected_points,
+    .segment_steps = power_series_segment_steps,
     .points_quantile = power_series_points_quantile,
     .cost_variance = power_series_cost_variance,
     .log_weight_bound = power_series_log_weight_bound,
