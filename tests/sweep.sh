@@ -13,7 +13,8 @@ if "$TRACKLAB" sweep -q --volume cloud --density-scale 3 --size 8x8 --samples 40
 rows = list(csv.DictReader(open(sys.argv[1])))
 cases = [(r["estimator"], r["majorant_grid"], r["control"]) for r in rows]
 want = [("rrt", "1", "mean"), ("rrt", "1", "none"), ("rrt", "4", "mean"), ("rrt", "4", "none"),
-        ("delta", "1", "-"), ("delta", "4", "-"), ("ray-marching", "1", "-")]
+        ("delta", "1", "-"), ("delta", "4", "-"), ("ray-marching", "1", "-"),
+        ("ray-marching", "4", "-")]
 assert cases == want, cases
 for r in rows:
     z = float(r["error_z"])

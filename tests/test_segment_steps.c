@@ -39,6 +39,9 @@ static long segment_steps; /* the driver's walk iterations since the last reset 
 #define TL_DRIVER_NAME power_series
 #include "../kernels/tl_driver.h"
 #undef TL_DRIVER_NAME
+#define TL_DRIVER_NAME ray_marching
+#include "../kernels/tl_driver.h"
+#undef TL_DRIVER_NAME
 
 #include <math.h>
 #include <stdlib.h>
@@ -117,12 +120,12 @@ struct measured {
 
 /* Runs CHUNKS chunks of the configuration with the instrumented driver. */
 static void measure(const struct estimator *e, chunk_function run_chunk, const struct profile *p,
-                    unsigned sampling, struct measured *out)
+                    const double *params, unsigned sampling, struct measured *out)
 {
     struct run_definition run = {0};
     run.estimator = e;
     run.profile = *p;
-    estimator_segment_params(e, p, run.fixed);
+    memcpy(run.fixed, params, sizeof run.fixed);
     run.plane = (struct plane){.width = 1, .height = 1, .has_y = e->y_param >= 0};
     run.plane.x = (struct axis_range){run.fixed[e->x_param], run.fixed[e->x_param]};
     if (e->y_param >= 0)
@@ -192,36 +195,58 @@ static void check_estimate(const char *name, const char *walk, const struct meas
 }
 
 /* A walk to check: its estimator, sampling, whether its segments keep their mean controls
- * (else 0, as for an estimator without one), whether it needs bounding majorants, and which
- * of direct_steps' sums it must equal (-1: none). */
+ * (else 0, as for an estimator without one), whether it needs bounding majorants, which of
+ * direct_steps' sums it must equal (-1: none), and its steps where it takes them. */
 struct walk_case {
     const char *estimator;
     chunk_function run_chunk;
     unsigned sampling;
-    int controls, bounding, direct;
+    int controls, bounding, direct, steps;
     const char *walk;
 };
+
+/* The case's parameters: each one's default, the case's steps, p_z 0.5, and on the segments
+ * the process's rate and control depths. */
+static void case_params(const struct estimator *e, const struct walk_case *w,
+                        const struct profile *p, double params[ESTIMATOR_MAX_PARAMS])
+{
+    for (int i = 0; i < ESTIMATOR_MAX_PARAMS; i++)
+        params[i] = i < e->param_count ? e->params[i].default_lo : 0.0;
+    int steps = estimator_param_index(e, "steps"), p_z = estimator_param_index(e, "p_z");
+    if (steps >= 0)
+        params[steps] = w->steps;
+    if (p_z >= 0)
+        params[p_z] = 0.5;
+    estimator_segment_params(e, p, params);
+}
 
 static void check_walks(const char *name, const double *mu, int n, int every, double scale)
 {
     static const struct walk_case cases[] = {
-        {"rrt", tl_rrt_run_chunk, TL_SAMPLING_TRACKING, 1, 0, 0, "rrt tracking"},
-        {"rrt", tl_rrt_run_chunk, TL_SAMPLING_POISSON, 1, 0, 1, "rrt poisson"},
-        {"delta", tl_delta_run_chunk, TL_SAMPLING_TRACKING, 0, 1, 2, "delta tracking"},
+        {"rrt", tl_rrt_run_chunk, TL_SAMPLING_TRACKING, 1, 0, 0, 0, "rrt tracking"},
+        {"rrt", tl_rrt_run_chunk, TL_SAMPLING_POISSON, 1, 0, 1, 0, "rrt poisson"},
+        {"delta", tl_delta_run_chunk, TL_SAMPLING_TRACKING, 0, 1, 2, 0, "delta tracking"},
         /* Without controls and with bounding majorants weighted delta tracking is delta
          * tracking; with them it is absorbed at its own rate. */
-        {"weighted-delta", tl_weighted_delta_run_chunk, TL_SAMPLING_TRACKING, 0, 1, 2,
+        {"weighted-delta", tl_weighted_delta_run_chunk, TL_SAMPLING_TRACKING, 0, 1, 2, 0,
          "weighted delta tracking, no control"},
-        {"weighted-delta", tl_weighted_delta_run_chunk, TL_SAMPLING_TRACKING, 1, 0, -1,
+        {"weighted-delta", tl_weighted_delta_run_chunk, TL_SAMPLING_TRACKING, 1, 0, -1, 0,
          "weighted delta tracking, mean controls"},
         /* Next flight walks the whole ray, as RRT does. */
-        {"next-flight", tl_next_flight_run_chunk, TL_SAMPLING_TRACKING, 1, 0, 0,
+        {"next-flight", tl_next_flight_run_chunk, TL_SAMPLING_TRACKING, 1, 0, 0, 0,
          "next-flight tracking"},
         /* The power series' Poisson orders are RRT's Poisson points; its cmf orders are its
          * own points, uniform in the majorant's depth. */
-        {"power-series", tl_power_series_run_chunk, TL_SAMPLING_POISSON, 1, 0, 1,
+        {"power-series", tl_power_series_run_chunk, TL_SAMPLING_POISSON, 1, 0, 1, 0,
          "power series, poisson"},
-        {"power-series", tl_power_series_run_chunk, TL_SAMPLING_OWN, 1, 0, -1, "power series, cmf"},
+        {"power-series", tl_power_series_run_chunk, TL_SAMPLING_OWN, 1, 0, -1, 0,
+         "power series, cmf"},
+        /* Ray marching's combs in the majorant's depth: of 16 steps, and of one, whose
+         * points are independent. */
+        {"ray-marching", tl_ray_marching_run_chunk, TL_SAMPLING_OWN, 0, 1, -1, 16,
+         "ray marching, 16 steps"},
+        {"ray-marching", tl_ray_marching_run_chunk, TL_SAMPLING_OWN, 0, 1, -1, 1,
+         "ray marching, 1 step"},
     };
     struct profile p;
     segmented_profile(&p, mu, n, every, scale);
@@ -236,15 +261,15 @@ static void check_walks(const char *name, const double *mu, int n, int every, do
             continue; /* delta on segments needs bounding majorants */
         for (int i = 0; i < p.segment_count; i++)
             p.segment_control[i] = w->controls ? means[i] : 0.0;
-        double params[ESTIMATOR_MAX_PARAMS] = {0.0};
-        estimator_segment_params(e, &p, params);
+        double params[ESTIMATOR_MAX_PARAMS];
+        case_params(e, w, &p, params);
         double predicted = estimator_segment_steps(e, &ctx, params, w->sampling);
         if (w->direct >= 0)
             CHECK(fabs(predicted - direct[w->direct]) <= 1e-9 * direct[w->direct],
                   "%s, %s: the host expects %.15g steps, the segments' sum is %.15g", name, w->walk,
                   predicted, direct[w->direct]);
         struct measured m;
-        measure(e, w->run_chunk, &p, w->sampling, &m);
+        measure(e, w->run_chunk, &p, params, w->sampling, &m);
         CHECK(fabs(m.steps - predicted) <= 5.0 * m.steps_se && m.steps_se < 0.01 * predicted,
               "%s, %s: the kernel's walk took %.6g +- %.2g steps per sample, predicted %.6g", name,
               w->walk, m.steps, m.steps_se, predicted);

@@ -57,7 +57,8 @@ for case in "rrt --majorant-grid 16 --control mean" "rrt --majorant-grid 8 --con
     "next-flight --majorant-grid 16 --control mean" \
     "next-flight --majorant-grid 8 --control none --majorant-scale 0.8" \
     "power-series --majorant-grid 16 --control mean" \
-    "power-series --majorant-grid 32 --control min --majorant-scale 0.8"; do
+    "power-series --majorant-grid 32 --control min --majorant-scale 0.8" \
+    "ray-marching --majorant-grid 16"; do
     # shellcheck disable=SC2086 # the case's words
     if "$TRACKLAB" render -q --estimator $case --volume cloud --density-scale 3 --size 4x4 \
         --samples 200000 --seed 3 --csv grid.csv && "$check_plane" grid.csv >check.log 2>&1 &&

@@ -60,8 +60,9 @@ void estimator_segment_params(const struct estimator *e, const struct profile *r
 {
     if (!ray->segment_count)
         return;
-    int control = estimator_param_index(e, "mu_c");
-    params[0] = segment_rate_depth(ray); /* the process's rate (core/estimator.h) */
+    int rate = estimator_param_index(e, "mubar"), control = estimator_param_index(e, "mu_c");
+    if (rate >= 0) /* the process's rate (core/estimator.h); own points' estimators have none */
+        params[rate] = segment_rate_depth(ray);
     if (control >= 0)
         params[control] = segment_control_depth(ray);
 }

@@ -78,8 +78,8 @@ struct estimator {
     const char *citation;     /* the paper */
     const char *closed_forms; /* what the reference gives: "mean, moments 2-4, cost" */
     int unbiased;             /* E[Y] = T for every configuration */
-    /* Runs on majorant segments (core/profile.h): its collision update depends on mu
-     * through (mu - mu_c) / mubar alone, which the driver gives segment by segment. */
+    /* Runs on majorant segments (core/profile.h): on the homogeneous problem the driver
+     * maps a ray's segments to (kernels/tl_process.h), with closed forms over them. */
     int segments;
     int param_count;
     struct estimator_param params[ESTIMATOR_MAX_PARAMS];
@@ -154,8 +154,9 @@ double estimator_cost_variance(const struct estimator *e, const struct estimator
 double estimator_segment_steps(const struct estimator *e, const struct estimator_context *ctx,
                                const double *params, unsigned sampling);
 /* On a ray with majorant segments, params[] as the run gives them: the process's rate
- * (parameter 0) and the control (mu_c, where the estimator has one) are the segments'
- * optical depths, sum_i rate_i |i| and sum_i control_i |i|. Unchanged without segments. */
+ * (mubar, parameter 0 where the estimator has one) and the control (mu_c, where it has one)
+ * are the segments' optical depths, sum_i rate_i |i| and sum_i control_i |i|. Unchanged
+ * without segments. */
 void estimator_segment_params(const struct estimator *e, const struct profile *ray,
                               double params[ESTIMATOR_MAX_PARAMS]);
 /* The name of a sampling for this estimator ("tracking", "poisson", or its own). */

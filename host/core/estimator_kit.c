@@ -5,20 +5,19 @@
 #include <stdlib.h>
 #include <string.h>
 
-struct kernel_view process_kernel_view(const struct estimator_context *ctx, double mubar,
-                                       double mu_c)
+struct kernel_view kernel_view_of(const struct estimator_context *ctx, double mubar, double mu_c)
 {
     const struct profile *p = ctx->profile;
     if (!p->segment_count)
         return (struct kernel_view){mubar, mu_c, p->mu_min, p->mu_max};
-    struct kernel_view v = {mubar, 0.0, INFINITY, -INFINITY};
+    struct kernel_view v = {segment_rate_depth(p), 0.0, INFINITY, -INFINITY};
     for (int i = 0; i < p->segment_count; i++) {
         double rate = p->segment_rate[i], lo, hi;
         if (!(rate > 0.0))
             continue; /* no point lies where the majorant is 0 */
         segment_mu_range(p, i, &lo, &hi);
-        v.mu_lo = fmin(v.mu_lo, mubar * (lo - p->segment_control[i]) / rate);
-        v.mu_hi = fmax(v.mu_hi, mubar * (hi - p->segment_control[i]) / rate);
+        v.mu_lo = fmin(v.mu_lo, v.mubar * (lo - p->segment_control[i]) / rate);
+        v.mu_hi = fmax(v.mu_hi, v.mubar * (hi - p->segment_control[i]) / rate);
     }
     if (v.mu_lo > v.mu_hi) /* no majorant anywhere: no point either */
         v.mu_lo = v.mu_hi = 0.0;
@@ -182,10 +181,13 @@ int vertical_overlay(const char *name, enum overlay_style style, double at, cons
     return 1;
 }
 
-/* The nodes and weights of stratum j of M (reused buffers). */
+/* The nodes and weights of stratum j of M (reused buffers), and with segments the segment
+ * the strata have reached and the homogeneous coordinate y at its start. */
 struct stratum_nodes {
     double *mu, *weight;
     int count, capacity;
+    int segment;
+    double segment_start;
 };
 
 /* The value moments are taken about: the stratum's mean of mu, so that what is summed is
@@ -201,18 +203,66 @@ static double stratum_centre(const struct stratum_nodes *n, int strata)
     return lo == hi ? lo : fmin(fmax(mean, lo), hi);
 }
 
-static void stratum_nodes(const struct profile *p, int j, int strata, struct stratum_nodes *n)
+/* Appends the nodes of [a, b] on the ray, each mu and weight mapped as mu * mu_scale +
+ * mu_shift and weight * weight_scale. */
+static void append_range_nodes(const struct profile *p, double a, double b, double mu_scale,
+                               double mu_shift, double weight_scale, struct stratum_nodes *n)
 {
-    double a = (double)j / strata, b = (double)(j + 1) / strata;
-    n->count = profile_range_nodes(p, a, b, NULL, NULL, 0);
-    if (n->count > n->capacity) {
-        n->capacity = n->count;
-        n->mu = realloc(n->mu, (size_t)n->count * sizeof *n->mu);
-        n->weight = realloc(n->weight, (size_t)n->count * sizeof *n->weight);
+    int count = profile_range_nodes(p, a, b, NULL, NULL, 0);
+    if (n->count + count > n->capacity) {
+        n->capacity = 2 * (n->count + count);
+        n->mu = realloc(n->mu, (size_t)n->capacity * sizeof *n->mu);
+        n->weight = realloc(n->weight, (size_t)n->capacity * sizeof *n->weight);
         if (!n->mu || !n->weight)
             tl_runtime_error("out of memory for a closed form");
     }
-    profile_range_nodes(p, a, b, n->mu, n->weight, n->count);
+    profile_range_nodes(p, a, b, n->mu + n->count, n->weight + n->count, count);
+    for (int k = n->count; k < n->count + count; k++) {
+        n->mu[k] = n->mu[k] * mu_scale + mu_shift;
+        n->weight[k] *= weight_scale;
+    }
+    n->count += count;
+}
+
+/* With segments the strata are those of the homogeneous problem (kernels/tl_process.h): of
+ * y, the majorant's depth over Lambda, where mu' = Lambda (mu - mu_c,i) / mubar_i and dy =
+ * mubar_i / Lambda dz. Stratum j is cut into its segments' pieces; j comes in order. */
+static void segment_stratum_nodes(const struct profile *p, double a, double b,
+                                  struct stratum_nodes *n)
+{
+    double total = segment_rate_depth(p);
+    for (; n->segment < p->segment_count; n->segment++) {
+        int i = n->segment;
+        double rate = p->segment_rate[i], z0 = p->segment_z[i], z1 = p->segment_z[i + 1];
+        double end = n->segment_start + rate * (z1 - z0) / total, lo = fmax(a, n->segment_start);
+        double hi = fmin(b, end);
+        if (rate > 0.0 && hi > lo) /* none where the majorant is 0 */
+            append_range_nodes(p, z0 + (lo - n->segment_start) * total / rate,
+                               fmin(z1, z0 + (hi - n->segment_start) * total / rate), total / rate,
+                               -total * p->segment_control[i] / rate, rate / total, n);
+        if (end > b)
+            return; /* the next stratum starts in this segment */
+        n->segment_start = end;
+    }
+}
+
+static void stratum_nodes(const struct profile *p, int j, int strata, struct stratum_nodes *n)
+{
+    double a = (double)j / strata, b = (double)(j + 1) / strata;
+    n->count = 0;
+    if (p->segment_count) {
+        segment_stratum_nodes(p, a, b, n);
+        return;
+    }
+    int count = profile_range_nodes(p, a, b, NULL, NULL, 0);
+    if (count > n->capacity) {
+        n->capacity = count;
+        n->mu = realloc(n->mu, (size_t)count * sizeof *n->mu);
+        n->weight = realloc(n->weight, (size_t)count * sizeof *n->weight);
+        if (!n->mu || !n->weight)
+            tl_runtime_error("out of memory for a closed form");
+    }
+    n->count = profile_range_nodes(p, a, b, n->mu, n->weight, count);
 }
 
 void stratified_moments(const struct profile *p, int strata, double *log_mean, double a[3],

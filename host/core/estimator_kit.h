@@ -24,17 +24,16 @@
         "mu_c", "control extinction", "mu_c", 0, -700.0, 700.0, 0, 0.0, 1.0, 1                     \
     }
 
-/* The problem a process-driven estimator's kernel runs (kernels/tl_process.h): without
- * segments the profile's mu at the configuration's mubar and mu_c; on a ray with majorant
- * segments the homogeneous problem the driver maps it to, mu' = Lambda (mu - mu_c,i) /
- * mubar_i at rate Lambda (the caller's mubar: there parameter 0 is the majorant's depth) and
- * control 0, the controls' depth being the host's factor exp(-mu_c). */
+/* The problem an estimator's kernel runs (kernels/tl_process.h): without segments the
+ * profile's mu at the configuration's mubar and mu_c; on a ray with majorant segments the
+ * homogeneous problem the driver maps it to, mu' = Lambda (mu - mu_c,i) / mubar_i at rate
+ * Lambda, the majorant's depth (parameter 0 of the process estimators there), and control 0,
+ * the controls' depth being the host's factor exp(-mu_c). */
 struct kernel_view {
     double mubar, mu_c;  /* the rate and the control the kernel runs with */
     double mu_lo, mu_hi; /* the least and the largest mu it sees */
 };
-struct kernel_view process_kernel_view(const struct estimator_context *ctx, double mubar,
-                                       double mu_c);
+struct kernel_view kernel_view_of(const struct estimator_context *ctx, double mubar, double mu_c);
 
 /* log_weight_scale of the estimators with a control: the host multiplies by exp(-mu_c),
  * mu_c being parameter 1. */

@@ -164,6 +164,18 @@ double segment_steps_own_uniform(const struct profile *p, double points)
     return steps;
 }
 
+double segment_steps_combs(const struct profile *p, int strata, double combs)
+{
+    if (strata == 1)
+        return segment_steps_own_uniform(p, combs);
+    double total = segment_rate_depth(p), depth = 0.0, steps = strata;
+    for (int i = 0; i < p->segment_count; i++) {
+        depth += p->segment_rate[i] * segment_length(p, i);
+        steps += 1.0 - fmin(fmax(strata * (depth / total) - strata + 1.0, 0.0), 1.0);
+    }
+    return combs * steps;
+}
+
 double segment_steps_absorbed(const struct profile *p)
 {
     double crossings = 0.0;

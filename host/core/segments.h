@@ -79,4 +79,12 @@ double segment_steps_absorbed(const struct profile *p);
  * and (1 - b_i^2) / 2 by each later one (by the first of an independent pair, or from 0). */
 double segment_steps_own_uniform(const struct profile *p, double points);
 
+/* The same for `combs` stratified combs of M points each a sample (ray marching's, the
+ * jackknife's two), point j of a comb at y = (j + u) / M: within a comb each point walks on
+ * from the one before, so a comb crosses every segment end below its last point, that end
+ * at b_i with probability 1 - clamp(M b_i - M + 1, 0, 1); from M = 2 on a comb's first
+ * point lies below the last comb's last and walks from 0, and combs of one point are
+ * independent uniform points. combs may be an expected count (unbiased ray marching's). */
+double segment_steps_combs(const struct profile *p, int strata, double combs);
+
 #endif

@@ -68,7 +68,7 @@ static void next_flight_kernel_params(const struct estimator_context *ctx, const
 {
     (void)sampling;
     out[0] = params[0];
-    out[1] = process_kernel_view(ctx, params[0], params[1]).mu_c;
+    out[1] = kernel_view_of(ctx, params[0], params[1]).mu_c;
     out[2] = 1.0 / params[0];
     out[3] = exp(-params[0]);
 }
@@ -93,7 +93,7 @@ static double next_flight_segment_steps(const struct estimator_context *ctx, con
 static double next_flight_log_weight_bound(const struct estimator_context *ctx,
                                            const double *params, double points)
 {
-    struct kernel_view v = process_kernel_view(ctx, params[0], params[1]);
+    struct kernel_view v = kernel_view_of(ctx, params[0], params[1]);
     double f =
         fmax(fabs(1.0 - (v.mu_lo - v.mu_c) / v.mubar), fabs(1.0 - (v.mu_hi - v.mu_c) / v.mubar));
     return log(points + 1.0) + (f > 1.0 ? points * log(f) : 0.0);

@@ -118,7 +118,7 @@ static void power_series_kernel_params(const struct estimator_context *ctx, cons
 {
     double lambda = params[0];
     out[0] = lambda;
-    out[1] = process_kernel_view(ctx, lambda, params[1]).mu_c;
+    out[1] = kernel_view_of(ctx, lambda, params[1]).mu_c;
     if (sampling == TL_SAMPLING_POISSON) {
         out[2] = 1.0 / lambda;
         out[3] = 0.0;
@@ -192,7 +192,7 @@ static double power_series_log_weight_bound(const struct estimator_context *ctx,
                                             const double *params, double points)
 {
     double lambda = params[0];
-    struct kernel_view v = process_kernel_view(ctx, lambda, params[1]);
+    struct kernel_view v = kernel_view_of(ctx, lambda, params[1]);
     double g = fmax(fabs(lambda + v.mu_c - v.mu_lo), fabs(lambda + v.mu_c - v.mu_hi));
     int fixed = power_series_fixed_terms(lambda, power_series_threshold(params));
     double log_term = -lambda, largest = -lambda;

@@ -2,7 +2,9 @@
  * from M lookups, one uniformly jittered in each of M equal strata,
  * X = (1/M) sum_j mu((j + u_j) / M), and Y = exp(-X). Biased upwards (Jensen); the bias
  * falls with M. The strata are independent, so every moment is a product of one-dimensional
- * integrals: E[Y^k] = prod_j M int_stratum_j exp(-k mu / M).
+ * integrals: E[Y^k] = prod_j M int_stratum_j exp(-k mu / M). On majorant segments the
+ * strata are those of the majorant's depth (the driver's homogeneous problem): equal
+ * majorant depth per step, none in empty cells.
  * Kernel parameters: M, 1 / M. */
 #ifndef TL_ESTIMATOR_RAY_MARCHING_H
 #define TL_ESTIMATOR_RAY_MARCHING_H
@@ -80,14 +82,23 @@ static double ray_marching_expected_points(const struct estimator_context *ctx,
     return params[0];
 }
 
+/* One comb a sample (core/segments.h). */
+static double ray_marching_segment_steps(const struct estimator_context *ctx, const double *params,
+                                         unsigned sampling)
+{
+    (void)sampling;
+    return segment_steps_combs(ctx->profile, (int)params[0], 1.0);
+}
+
 static double ray_marching_log_weight_bound(const struct estimator_context *ctx,
                                             const double *params, double points)
 {
     (void)params, (void)points;
-    return -ctx->profile->mu_min; /* exp(-X) with X >= mu_min */
+    return -kernel_view_of(ctx, 0.0, 0.0).mu_lo; /* exp(-X) with X >= the least mu seen */
 }
 
-/* E[Y^k] = prod_j M int_stratum_j exp(-k mu / M), in central moments per stratum. */
+/* E[Y^k] = prod_j M int_stratum_j exp(-k mu / M), in central moments per stratum; with
+ * segments the strata of the homogeneous problem's y (core/estimator_kit.h). */
 static void ray_marching_reference(const struct estimator_context *ctx, const double *params,
                                    unsigned sampling, struct estimator_reference *out)
 {
@@ -111,6 +122,7 @@ static const struct estimator tl_ray_marching_estimator = {
     .marker = "X",
     .closed_forms = "mean (biased), moments 2-4, cost",
     .unbiased = 0,
+    .segments = 1,
     .param_count = 1,
     .params = {{"steps", "lookups per sample", "M", 1, 1.0, 1000000.0, 0, 1.0, 32.0, 0}},
     .x_param = 0,
@@ -120,6 +132,7 @@ static const struct estimator tl_ray_marching_estimator = {
     .own_sampling = "stratified",
     .kernel_params = ray_marching_kernel_params,
     .expected_points = ray_marching_expected_points,
+    .segment_steps = ray_marching_segment_steps,
     .points_quantile = ray_marching_expected_points,
     .cost_variance = fixed_cost_variance,
     .log_weight_bound = ray_marching_log_weight_bound,

@@ -73,7 +73,7 @@ static void rrt_kernel_params(const struct estimator_context *ctx, const double 
 {
     (void)sampling;
     out[0] = params[0];
-    out[1] = process_kernel_view(ctx, params[0], params[1]).mu_c;
+    out[1] = kernel_view_of(ctx, params[0], params[1]).mu_c;
     out[2] = 1.0 / params[0];
 }
 
@@ -100,7 +100,7 @@ static double rrt_segment_steps(const struct estimator_context *ctx, const doubl
 static double rrt_log_weight_bound(const struct estimator_context *ctx, const double *params,
                                    double points)
 {
-    struct kernel_view v = process_kernel_view(ctx, params[0], params[1]);
+    struct kernel_view v = kernel_view_of(ctx, params[0], params[1]);
     double f =
         fmax(fabs(1.0 - (v.mu_lo - v.mu_c) / v.mubar), fabs(1.0 - (v.mu_hi - v.mu_c) / v.mubar));
     return f > 1.0 ? points * log(f) : 0.0;

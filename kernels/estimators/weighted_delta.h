@@ -144,7 +144,7 @@ static void weighted_delta_kernel_params(const struct estimator_context *ctx, co
 {
     (void)sampling;
     out[0] = params[0];
-    out[1] = process_kernel_view(ctx, params[0], params[1]).mu_c;
+    out[1] = kernel_view_of(ctx, params[0], params[1]).mu_c;
     out[2] = 1.0 / params[0];
 }
 
@@ -195,7 +195,7 @@ static double weighted_delta_segment_steps(const struct estimator_context *ctx,
 static double weighted_delta_log_weight_bound(const struct estimator_context *ctx,
                                               const double *params, double points)
 {
-    struct kernel_view v = process_kernel_view(ctx, params[0], params[1]);
+    struct kernel_view v = kernel_view_of(ctx, params[0], params[1]);
     double lo = (v.mu_lo - v.mu_c) / v.mubar, hi = (v.mu_hi - v.mu_c) / v.mubar;
     double f = fmax(fabs(lo) + fabs(1.0 - lo), fabs(hi) + fabs(1.0 - hi));
     return f > 1.0 ? points * log(f) : 0.0;
