@@ -3,7 +3,8 @@
  *   Y = cos(|X1 - X2| / 2) exp(-(X1 + X2) / 2),
  * unbiased when the estimates are normal and nearly so otherwise (the variance term of the
  * bias of exp(-X) cancels). Y = Re(exp(-a X1) conj(exp(-a X2))), a = (1 - i) / 2, and the
- * independence of the strata give every moment from one-dimensional integrals (below).
+ * independence of the strata give every moment from one-dimensional integrals (below). On
+ * majorant segments both estimates march in the majorant's depth, as ray marching does.
  * Kernel parameters: N, 1 / N. */
 #ifndef TL_ESTIMATOR_JACKKNIFE_H
 #define TL_ESTIMATOR_JACKKNIFE_H
@@ -83,11 +84,20 @@ static double jackknife_expected_points(const struct estimator_context *ctx, con
     return 2.0 * params[0];
 }
 
+/* Two combs a sample, in the majorant's depth on segments (core/segments.h). */
+static double jackknife_segment_steps(const struct estimator_context *ctx, const double *params,
+                                      unsigned sampling)
+{
+    (void)sampling;
+    return segment_steps_combs(ctx->profile, (int)params[0], 2.0);
+}
+
+/* |cos| <= 1 and (X1 + X2) / 2 >= the least mu the kernel sees. */
 static double jackknife_log_weight_bound(const struct estimator_context *ctx, const double *params,
                                          double points)
 {
     (void)params, (void)points;
-    return -ctx->profile->mu_min; /* |cos| <= 1 and (X1 + X2) / 2 >= mu_min */
+    return -kernel_view_of(ctx, 0.0, 0.0).mu_lo;
 }
 
 /* The moments from the transform Phi at the 14 points s, in logs: for combs whose strata
@@ -165,6 +175,7 @@ static const struct estimator tl_jackknife_estimator = {
     .marker = "*",
     .closed_forms = "mean (nearly unbiased), moments 2-4, cost",
     .unbiased = 0,
+    .segments = 1,
     .param_count = 1,
     .params = {{"steps", "lookups per estimate (2 N per sample)", "N", 1, 1.0, 500000.0, 0, 1.0,
                 32.0, 0}},
@@ -175,6 +186,7 @@ static const struct estimator tl_jackknife_estimator = {
     .own_sampling = "stratified",
     .kernel_params = jackknife_kernel_params,
     .expected_points = jackknife_expected_points,
+    .segment_steps = jackknife_segment_steps,
     .points_quantile = jackknife_expected_points,
     .cost_variance = fixed_cost_variance,
     .log_weight_bound = jackknife_log_weight_bound,
