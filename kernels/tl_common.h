@@ -64,6 +64,13 @@ typedef uint64_t tl_u64;
 #define TL_SAMPLING TL_SAMPLING_TRACKING
 #endif
 
+/* Which coordinate an estimator's own points are read in on majorant segments
+ * (tl_process.h): the majorant's depth, or the length of the ray's support (the segments
+ * whose majorant is positive: empty space skipped, the rest at rate 1). Collisions always
+ * walk the majorant. */
+#define TL_WALK_MAJORANT 0u
+#define TL_WALK_SUPPORT 1u
+
 /* Random streams: the key is (seed, stream | purpose), the stream being an estimator's id.
  * Points and steps use the plain stream, the Poisson count and per-point decisions
  * (absorb or not, keep a term or not) their own, so that adding decisions to an estimator

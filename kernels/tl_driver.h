@@ -11,6 +11,9 @@
  *                      uniform beside each point's), or TL_DECISIONS_FIRST_BLOCK (only the
  *                      first four points of a sample read theirs: the driver draws decisions
  *                      only when some lane is at its first block, the other lanes' being unread)
+ *   TL_NAME_SEGMENT_WALK  on majorant segments, the coordinate of its own points:
+ *                      TL_WALK_MAJORANT (the majorant's depth; the only one for collisions)
+ *                      or TL_WALK_SUPPORT (the length of the ray's support, tl_process.h)
  *   tl_NAME_params     per-configuration constants, from tl_NAME_prepare(params, config,
  *                      sampling)
  *   tl_NAME_state      per-lane state of a sample
@@ -75,13 +78,15 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
 #if TL_E_HAS_PROCESS
     const int uses_process = !TL_E_HAS_OWN || sampling != TL_SAMPLING_OWN;
     tl_process process;
-    tl_process_init(&process, sampling, TL_E(step_scale)(&params), profile);
+    tl_process_init(&process, sampling, TL_E(step_scale)(&params), profile,
+                    TL_E_MACRO(TL_DRIVER_NAME, SEGMENT_WALK));
     if (uses_process)
         tl_process_start(&process, active, config, thresholds, low + offset, high, seed, stream);
 #else
     const int uses_process = 0;
     tl_process process;
-    tl_process_init(&process, sampling, (tl_real)1, profile);
+    tl_process_init(&process, sampling, (tl_real)1, profile,
+                    TL_E_MACRO(TL_DRIVER_NAME, SEGMENT_WALK));
     (void)thresholds;
 #endif
     tl_vmask going = active;

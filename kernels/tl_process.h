@@ -18,17 +18,27 @@
  * collisions into a process of constant rate Lambda on [0, 1], and int (mu - mu_c,i) dx into
  * int mu' dy with mu' = Lambda (mu - mu_c,i) / mubar_i. Every estimator then runs on segments
  * unchanged, with mubar Lambda and control 0 (the host scales by exp(-sum_i mu_c,i |i|)); an
- * estimator's own points are taken as values of y and placed on the ray by the same walk. */
+ * estimator's own points are taken as values of y and placed on the ray by the same walk.
+ * An estimator whose own points walk the support (TL_WALK_SUPPORT) sees the same map with
+ * rate 1 on every segment of positive majorant and 0 on the others. */
 typedef struct {
     tl_u32 sampling;    /* TL_SAMPLING_TRACKING or TL_SAMPLING_POISSON */
     tl_vuint remaining; /* Poisson: points still to come */
     tl_vreal x;         /* tracking: the last collision */
     tl_real step_scale; /* 1 / mubar */
     const tl_profile *profile;
+    tl_u32 walk;         /* TL_WALK_MAJORANT, or TL_WALK_SUPPORT for own points */
     tl_vuint segment;    /* with segments: the last point's */
-    tl_vreal depth;      /* with segments: the majorant's optical depth from 0 to it */
-    tl_real total_depth; /* with segments: the majorant's optical depth over [0, 1] */
+    tl_vreal depth;      /* with segments: the walk's depth from 0 to it (the majorant's) */
+    tl_real total_depth; /* with segments: the walk's depth over [0, 1] */
 } tl_process;
+
+/* Segment s's rate in the walk: its majorant, or 1 on the support. */
+TL_FUNC tl_real tl_segment_rate(const tl_process *p, tl_u32 s)
+{
+    tl_real rate = p->profile->segment_rate[s];
+    return p->walk == TL_WALK_SUPPORT ? (rate > (tl_real)0 ? (tl_real)1 : (tl_real)0) : rate;
+}
 
 /* Poisson(mean / pieces) by inversion of one 32-bit word w: the least k with w <= t_k, where
  * the host tabulated t_k = 2^32 (1 - P(K > k)) - 1 in double (host/core/poisson.c). Integer
@@ -79,19 +89,20 @@ TL_FUNC tl_vuint tl_poisson_count(const TL_GLOBAL tl_config *config,
 
 /* The kernel passes its compile-time sampling, so the branches on it fold away there. */
 TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
-                             const tl_profile *profile)
+                             const tl_profile *profile, tl_u32 walk)
 {
     p->sampling = sampling;
     p->step_scale = step_scale;
     p->remaining = 0u;
     p->x = (tl_real)0;
     p->profile = profile;
+    p->walk = walk;
     p->segment = 0u;
     p->depth = (tl_real)0;
     p->total_depth = (tl_real)0;
     for (tl_u32 i = 0; i < profile->segment_count; i++)
         p->total_depth +=
-            profile->segment_rate[i] * (profile->segment_z[i + 1u] - profile->segment_z[i]);
+            tl_segment_rate(p, i) * (profile->segment_z[i + 1u] - profile->segment_z[i]);
 }
 
 /* A test counts the iterations of the segment walk through this (tests/test_segment_steps.c);
@@ -104,13 +115,15 @@ TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
  * segment; past the last segment, 2 (outside) and segment_count. Segments of majorant 0
  * are crossed at no depth. Each iteration either places the point or crosses a segment:
  * the walk's time per sample, which the host predicts (core/segments.h). */
-TL_FUNC tl_real tl_segment_advance(const tl_profile *p, tl_real x, tl_u32 *s, tl_real depth)
+TL_FUNC tl_real tl_segment_advance(const tl_process *walk, tl_real x, tl_u32 *s, tl_real depth)
 {
+    const tl_profile *p = walk->profile;
     while (*s < p->segment_count) {
         TL_SEGMENT_STEP();
-        tl_real end = p->segment_z[*s + 1u], room = (end - x) * p->segment_rate[*s];
+        tl_real end = p->segment_z[*s + 1u], rate = tl_segment_rate(walk, *s);
+        tl_real room = (end - x) * rate;
         if (depth < room)
-            return TL_FMIN(x + depth / p->segment_rate[*s], end);
+            return TL_FMIN(x + depth / rate, end);
         depth -= room;
         x = end;
         *s += 1u;
@@ -137,11 +150,11 @@ TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
         if (p->sampling == TL_SAMPLING_POISSON) {
             segment[i] = 0u;
             depth[i] = draw[i] * p->total_depth;
-            at[i] = tl_segment_advance(p->profile, (tl_real)0, &segment[i], depth[i]);
+            at[i] = tl_segment_advance(p, (tl_real)0, &segment[i], depth[i]);
         } else {
             tl_real step = -TL_LOG(draw[i]);
             depth[i] += step;
-            at[i] = tl_segment_advance(p->profile, at[i], &segment[i], step);
+            at[i] = tl_segment_advance(p, at[i], &segment[i], step);
         }
     }
     p->segment = TL_VLOAD(segment);
@@ -179,7 +192,7 @@ TL_FUNC tl_vreal tl_segment_place(tl_process *p, tl_vmask live, tl_vreal y)
             at[i] = depth[i] = (tl_real)0;
             segment[i] = 0u;
         }
-        at[i] = tl_segment_advance(p->profile, at[i], &segment[i], target[i] - depth[i]);
+        at[i] = tl_segment_advance(p, at[i], &segment[i], target[i] - depth[i]);
         if (segment[i] >= p->profile->segment_count)
             at[i] = tl_segment_last_point(p->profile, &segment[i]);
         depth[i] = target[i];
@@ -202,7 +215,7 @@ TL_FUNC void tl_segment_view(const tl_process *p, tl_vreal *x, tl_vreal *mu)
     for (int i = 0; i < TL_LANES; i++) {
         tl_u32 s = segment[i];
         value[i] = s < p->profile->segment_count ? (value[i] - p->profile->segment_control[s]) /
-                                                       p->profile->segment_rate[s] * p->total_depth
+                                                       tl_segment_rate(p, s) * p->total_depth
                                                  : (tl_real)0;
     }
     *mu = TL_VLOAD(value);

@@ -138,9 +138,6 @@ expect_status 2 "delta on majorant segments needs majorants that bound mu: give 
     -- "${bad[@]}" --majorant-grid 8 --majorant-scale 0.5
 expect_status 2 "no estimator of --estimators takes a control (mu_c), which --control sets" -- \
     advise --volume cloud --size 2x2 --cost-model 10,2,1 --estimators delta --control mean
-expect_status 2 "no estimator of --estimators runs on majorant segments" -- \
-    advise --volume cloud --ray 0.5,0.5 --cost-model 10,2,1 --estimators unbiased-ray-marching \
-    --majorant-grid 4
 expect_status 2 "and optionally per segment step, as '5,2' or '5,2,1'" -- \
     "${bad[@]}" --cost-model 10,2,1,1
 expect_status 2 "per segment step >= 0" -- "${bad[@]}" --cost-model 10,2,-1

@@ -43,7 +43,5 @@ expect_status 2 "sweep needs --volume" -- sweep --csv x.csv
 expect_status 2 "--majorant-grid 1,,4: give up to 16 cell counts" -- \
     sweep --volume cloud --majorant-grid 1,,4 --csv x.csv
 expect_status 2 "--control" -- sweep --volume cloud --control max --csv x.csv
-expect_status 2 "no estimator of --estimators runs on these majorant grids" -- \
-    sweep --volume cloud --estimators unbiased-ray-marching --majorant-grid 4 --csv x.csv
 expect_status 2 "--out x.csv" -- sweep --volume cloud --out x.csv
 finish

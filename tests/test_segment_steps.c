@@ -45,6 +45,9 @@ static long segment_steps; /* the driver's walk iterations since the last reset 
 #define TL_DRIVER_NAME jackknife
 #include "../kernels/tl_driver.h"
 #undef TL_DRIVER_NAME
+#define TL_DRIVER_NAME unbiased_ray_marching
+#include "../kernels/tl_driver.h"
+#undef TL_DRIVER_NAME
 
 #include <math.h>
 #include <stdlib.h>
@@ -253,6 +256,11 @@ static void check_walks(const char *name, const double *mu, int n, int every, do
         /* The jackknife's two combs, of which the second walks from 0 again from two steps on. */
         {"jackknife", tl_jackknife_run_chunk, TL_SAMPLING_OWN, 0, 1, -1, 16, "jackknife, 16 steps"},
         {"jackknife", tl_jackknife_run_chunk, TL_SAMPLING_OWN, 0, 1, -1, 1, "jackknife, 1 step"},
+        /* Unbiased ray marching's 1 + K combs (p_z 0.5) on the ray's support. */
+        {"unbiased-ray-marching", tl_unbiased_ray_marching_run_chunk, TL_SAMPLING_OWN, 0, 0, -1, 16,
+         "unbiased ray marching, 16 steps"},
+        {"unbiased-ray-marching", tl_unbiased_ray_marching_run_chunk, TL_SAMPLING_OWN, 0, 0, -1, 1,
+         "unbiased ray marching, 1 step"},
     };
     struct profile p;
     segmented_profile(&p, mu, n, every, scale);

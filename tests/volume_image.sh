@@ -58,7 +58,9 @@ for case in "rrt --majorant-grid 16 --control mean" "rrt --majorant-grid 8 --con
     "next-flight --majorant-grid 8 --control none --majorant-scale 0.8" \
     "power-series --majorant-grid 16 --control mean" \
     "power-series --majorant-grid 32 --control min --majorant-scale 0.8" \
-    "ray-marching --majorant-grid 16" "jackknife --majorant-grid 32 --steps 2"; do
+    "ray-marching --majorant-grid 16" "jackknife --majorant-grid 32 --steps 2" \
+    "unbiased-ray-marching --majorant-grid 32 --steps 2" \
+    "unbiased-ray-marching --majorant-grid 16 --steps 1 --p-z 0.3"; do
     # shellcheck disable=SC2086 # the case's words
     if "$TRACKLAB" render -q --estimator $case --volume cloud --density-scale 3 --size 4x4 \
         --samples 200000 --seed 3 --csv grid.csv && "$check_plane" grid.csv >check.log 2>&1 &&
@@ -80,7 +82,6 @@ for r in rows:
 done
 
 for bad in "--majorant-grid 1000|give 1 to 65 cells per axis" \
-    "--majorant-grid 4 --estimator unbiased-ray-marching|unbiased-ray-marching does not run on majorant segments" \
     "--majorant-grid 4 --estimator delta --majorant-scale 0.5|needs majorants that bound mu" \
     "--control mean --estimator delta|delta takes no control (mu_c): drop --control" \
     "--majorant-grid 0|--majorant-grid" \

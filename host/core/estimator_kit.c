@@ -5,14 +5,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-struct kernel_view kernel_view_of(const struct estimator_context *ctx, double mubar, double mu_c)
+/* On segments: the range of mu' = D (mu - mu_c,i) / rate_i over the segments of positive
+ * rate, D the walk's depth. */
+static struct kernel_view segments_view(const struct profile *p, unsigned walk)
 {
-    const struct profile *p = ctx->profile;
-    if (!p->segment_count)
-        return (struct kernel_view){mubar, mu_c, p->mu_min, p->mu_max};
-    struct kernel_view v = {segment_rate_depth(p), 0.0, INFINITY, -INFINITY};
+    struct kernel_view v = {segment_walk_depth(p, walk), 0.0, INFINITY, -INFINITY};
     for (int i = 0; i < p->segment_count; i++) {
-        double rate = p->segment_rate[i], lo, hi;
+        double rate = segment_walk_rate(p, i, walk), lo, hi;
         if (!(rate > 0.0))
             continue; /* no point lies where the majorant is 0 */
         segment_mu_range(p, i, &lo, &hi);
@@ -22,6 +21,22 @@ struct kernel_view kernel_view_of(const struct estimator_context *ctx, double mu
     if (v.mu_lo > v.mu_hi) /* no majorant anywhere: no point either */
         v.mu_lo = v.mu_hi = 0.0;
     return v;
+}
+
+struct kernel_view kernel_view_of(const struct estimator_context *ctx, double mubar, double mu_c)
+{
+    const struct profile *p = ctx->profile;
+    if (!p->segment_count)
+        return (struct kernel_view){mubar, mu_c, p->mu_min, p->mu_max};
+    return segments_view(p, TL_WALK_MAJORANT);
+}
+
+struct kernel_view kernel_view_walking(const struct estimator_context *ctx, unsigned walk)
+{
+    const struct profile *p = ctx->profile;
+    if (!p->segment_count)
+        return (struct kernel_view){0.0, 0.0, p->mu_min, p->mu_max};
+    return segments_view(p, walk);
 }
 
 double minus_mu_c(const double *params)

@@ -34,6 +34,9 @@ struct kernel_view {
     double mu_lo, mu_hi; /* the least and the largest mu it sees */
 };
 struct kernel_view kernel_view_of(const struct estimator_context *ctx, double mubar, double mu_c);
+/* The same for an estimator with its own points walking TL_WALK_* (kernels/tl_common.h):
+ * without segments mu itself (mubar 0); on them mu' with the walk's rates and depth. */
+struct kernel_view kernel_view_walking(const struct estimator_context *ctx, unsigned walk);
 
 /* log_weight_scale of the estimators with a control: the host multiplies by exp(-mu_c),
  * mu_c being parameter 1. */

@@ -153,26 +153,59 @@ double segment_steps_uniform(const struct profile *p)
     return steps;
 }
 
-double segment_steps_own_uniform(const struct profile *p, double points)
+double segment_walk_rate(const struct profile *p, int i, unsigned walk)
 {
-    double total = segment_rate_depth(p), depth = 0.0, steps = points;
+    double rate = p->segment_rate[i];
+    return walk == TL_WALK_SUPPORT ? (rate > 0.0 ? 1.0 : 0.0) : rate;
+}
+
+double segment_walk_depth(const struct profile *p, unsigned walk)
+{
+    double depth = 0.0;
+    for (int i = 0; i < p->segment_count; i++)
+        depth += segment_walk_rate(p, i, walk) * segment_length(p, i);
+    return depth;
+}
+
+/* The walk's depth fraction at the end of each segment, b_i, into b (segment_count of them). */
+static void segment_ends(const struct profile *p, unsigned walk, double *b)
+{
+    double total = segment_walk_depth(p, walk), depth = 0.0;
     for (int i = 0; i < p->segment_count; i++) {
-        depth += p->segment_rate[i] * segment_length(p, i);
-        double b = depth / total;
-        steps += (1.0 - b) + (points - 1.0) * 0.5 * (1.0 - b * b);
+        depth += segment_walk_rate(p, i, walk) * segment_length(p, i);
+        b[i] = depth / total;
     }
+}
+
+/* Own points independent and uniform in the walk's depth, `points` of them (at least 1). */
+static double own_uniform_steps(const struct profile *p, unsigned walk, double points)
+{
+    double *b = malloc((size_t)p->segment_count * sizeof *b), steps = points;
+    if (!b)
+        tl_runtime_error("out of memory for the segments' steps");
+    segment_ends(p, walk, b);
+    for (int i = 0; i < p->segment_count; i++)
+        steps += (1.0 - b[i]) + (points - 1.0) * 0.5 * (1.0 - b[i] * b[i]);
+    free(b);
     return steps;
 }
 
-double segment_steps_combs(const struct profile *p, int strata, double combs)
+double segment_steps_own_uniform(const struct profile *p, double points)
+{
+    return own_uniform_steps(p, TL_WALK_MAJORANT, points);
+}
+
+double segment_steps_combs(const struct profile *p, unsigned walk, int strata, double combs)
 {
     if (strata == 1)
-        return segment_steps_own_uniform(p, combs);
-    double total = segment_rate_depth(p), depth = 0.0, steps = strata;
-    for (int i = 0; i < p->segment_count; i++) {
-        depth += p->segment_rate[i] * segment_length(p, i);
-        steps += 1.0 - fmin(fmax(strata * (depth / total) - strata + 1.0, 0.0), 1.0);
-    }
+        return own_uniform_steps(p, walk, combs);
+    double *b = malloc((size_t)p->segment_count * sizeof *b), steps = strata;
+    if (!b)
+        tl_runtime_error("out of memory for the segments' steps");
+    segment_ends(p, walk, b);
+    for (int i = 0; i < p->segment_count; i++)
+        steps += 1.0 - fmin(fmax(strata * b[i] - strata + 1.0, 0.0), 1.0);
+    free(b);
     return combs * steps;
 }
 

@@ -80,11 +80,17 @@ double segment_steps_absorbed(const struct profile *p);
 double segment_steps_own_uniform(const struct profile *p, double points);
 
 /* The same for `combs` stratified combs of M points each a sample (ray marching's, the
- * jackknife's two), point j of a comb at y = (j + u) / M: within a comb each point walks on
+ * jackknife's two, unbiased ray marching's 1 + K), point j of a comb at y = (j + u) / M in
+ * the walk's coordinate (TL_WALK_*, kernels/tl_common.h): within a comb each point walks on
  * from the one before, so a comb crosses every segment end below its last point, that end
  * at b_i with probability 1 - clamp(M b_i - M + 1, 0, 1); from M = 2 on a comb's first
  * point lies below the last comb's last and walks from 0, and combs of one point are
  * independent uniform points. combs may be an expected count (unbiased ray marching's). */
-double segment_steps_combs(const struct profile *p, int strata, double combs);
+double segment_steps_combs(const struct profile *p, unsigned walk, int strata, double combs);
+
+/* Segment i's rate in a walk of TL_WALK_* (its majorant, or 1 on the support), and the
+ * walk's whole depth. */
+double segment_walk_rate(const struct profile *p, int i, unsigned walk);
+double segment_walk_depth(const struct profile *p, unsigned walk);
 
 #endif

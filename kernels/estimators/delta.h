@@ -8,6 +8,7 @@
 
 #define TL_delta_POINTS TL_POINTS_PROCESS
 #define TL_delta_DECISIONS(sampling) TL_DECISIONS_EVERY_POINT
+#define TL_delta_SEGMENT_WALK TL_WALK_MAJORANT
 
 typedef struct {
     tl_real mubar, step_scale;

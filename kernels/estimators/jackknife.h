@@ -11,6 +11,7 @@
 
 #define TL_jackknife_POINTS TL_POINTS_OWN
 #define TL_jackknife_DECISIONS(sampling) TL_DECISIONS_NONE
+#define TL_jackknife_SEGMENT_WALK TL_WALK_MAJORANT
 
 typedef struct {
     tl_u32 steps;
@@ -89,7 +90,7 @@ static double jackknife_segment_steps(const struct estimator_context *ctx, const
                                       unsigned sampling)
 {
     (void)sampling;
-    return segment_steps_combs(ctx->profile, (int)params[0], 2.0);
+    return segment_steps_combs(ctx->profile, TL_jackknife_SEGMENT_WALK, (int)params[0], 2.0);
 }
 
 /* |cos| <= 1 and (X1 + X2) / 2 >= the least mu the kernel sees. */
@@ -97,7 +98,7 @@ static double jackknife_log_weight_bound(const struct estimator_context *ctx, co
                                          double points)
 {
     (void)params, (void)points;
-    return -kernel_view_of(ctx, 0.0, 0.0).mu_lo;
+    return -kernel_view_walking(ctx, TL_jackknife_SEGMENT_WALK).mu_lo;
 }
 
 /* The moments from the transform Phi at the 14 points s, in logs: for combs whose strata

@@ -8,6 +8,7 @@
 
 #define TL_next_flight_POINTS TL_POINTS_PROCESS
 #define TL_next_flight_DECISIONS(sampling) TL_DECISIONS_NONE
+#define TL_next_flight_SEGMENT_WALK TL_WALK_MAJORANT
 
 typedef struct {
     tl_real mubar, mu_c, step_scale, flight_from_start;

@@ -16,6 +16,7 @@
 #define TL_power_series_POINTS TL_POINTS_EITHER
 #define TL_power_series_DECISIONS(sampling)                                                        \
     ((sampling) != TL_SAMPLING_POISSON ? TL_DECISIONS_EVERY_POINT : TL_DECISIONS_NONE)
+#define TL_power_series_SEGMENT_WALK TL_WALK_MAJORANT
 
 typedef struct {
     tl_u32 poisson;                                /* the order is Poisson: RRT's product */

@@ -11,6 +11,7 @@
 
 #define TL_ray_marching_POINTS TL_POINTS_OWN
 #define TL_ray_marching_DECISIONS(sampling) TL_DECISIONS_NONE
+#define TL_ray_marching_SEGMENT_WALK TL_WALK_MAJORANT
 
 typedef struct {
     tl_u32 steps;
@@ -87,14 +88,15 @@ static double ray_marching_segment_steps(const struct estimator_context *ctx, co
                                          unsigned sampling)
 {
     (void)sampling;
-    return segment_steps_combs(ctx->profile, (int)params[0], 1.0);
+    return segment_steps_combs(ctx->profile, TL_ray_marching_SEGMENT_WALK, (int)params[0], 1.0);
 }
 
 static double ray_marching_log_weight_bound(const struct estimator_context *ctx,
                                             const double *params, double points)
 {
     (void)params, (void)points;
-    return -kernel_view_of(ctx, 0.0, 0.0).mu_lo; /* exp(-X) with X >= the least mu seen */
+    return -kernel_view_walking(ctx, TL_ray_marching_SEGMENT_WALK)
+                .mu_lo; /* exp(-X) with X >= the least mu seen */
 }
 
 /* E[Y^k] = prod_j M int_stratum_j exp(-k mu / M), in central moments per stratum; with

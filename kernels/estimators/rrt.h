@@ -10,6 +10,7 @@
 
 #define TL_rrt_POINTS TL_POINTS_PROCESS
 #define TL_rrt_DECISIONS(sampling) TL_DECISIONS_NONE
+#define TL_rrt_SEGMENT_WALK TL_WALK_MAJORANT
 
 typedef struct {
     tl_real mubar, mu_c, step_scale;

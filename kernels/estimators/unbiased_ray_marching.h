@@ -7,13 +7,15 @@
  * means m_k (U-statistics),
  *   T_i = exp(-X_i) sum_{k<=K} m_k / (k! P(K >= k)),   Y = mean over i of T_i.
  * Unbiased; exact for a constant medium. Orders are capped at TL_URM_MAX_ORDER, where
- * P(K > cap) is below 1e-19.
+ * P(K > cap) is below 1e-19. On majorant segments the combs' teeth are equidistant in the
+ * majorant's depth (the driver's homogeneous problem), as ray marching's strata are.
  * Kernel parameters: M, p_z, 1 / M, 1 / (1 - p_z). */
 #ifndef TL_ESTIMATOR_UNBIASED_RAY_MARCHING_H
 #define TL_ESTIMATOR_UNBIASED_RAY_MARCHING_H
 
 #define TL_unbiased_ray_marching_POINTS TL_POINTS_OWN
 #define TL_unbiased_ray_marching_DECISIONS(sampling) TL_DECISIONS_FIRST_BLOCK
+#define TL_unbiased_ray_marching_SEGMENT_WALK TL_WALK_SUPPORT
 #define TL_URM_MAX_ORDER 24
 
 typedef struct {
@@ -252,19 +254,28 @@ static double urm_points_quantile(const struct estimator_context *ctx, const dou
     return params[0] * (TL_URM_MAX_ORDER + 1);
 }
 
-/* Every X_i lies in [mu_min, mu_max], so |m_k| <= (mu_max - mu_min)^k and
- * |T_i| <= exp(-mu_min) (1 + c_1 sum_k range^k / 2^(k-1)). */
+/* 1 + E[K] combs a sample, in the majorant's depth on segments (core/segments.h). */
+static double urm_segment_steps(const struct estimator_context *ctx, const double *params,
+                                unsigned sampling)
+{
+    (void)sampling;
+    return segment_steps_combs(ctx->profile, TL_unbiased_ray_marching_SEGMENT_WALK, (int)params[0],
+                               1.0 + urm_expected_order(params[1]));
+}
+
+/* Every X_i lies in [lo, hi], the range of the mu the kernel sees, so |m_k| <= (hi - lo)^k
+ * and |T_i| <= exp(-lo) (1 + c_1 sum_k range^k / 2^(k-1)). */
 static double urm_log_weight_bound(const struct estimator_context *ctx, const double *params,
                                    double points)
 {
     (void)points;
-    const struct profile *p = ctx->profile;
-    double range = p->mu_max - p->mu_min, sum = 1.0, term = 2.0 / (1.0 - params[1]);
+    struct kernel_view v = kernel_view_walking(ctx, TL_unbiased_ray_marching_SEGMENT_WALK);
+    double range = v.mu_hi - v.mu_lo, sum = 1.0, term = 2.0 / (1.0 - params[1]);
     for (int k = 1; k <= TL_URM_MAX_ORDER; k++) {
         term *= range / 2.0;
         sum += term;
     }
-    return -p->mu_min + log(sum);
+    return -v.mu_lo + log(sum);
 }
 
 /* Unbiased: the mean is T (the cost is expected_points'). */
@@ -304,6 +315,7 @@ static const struct estimator tl_unbiased_ray_marching_estimator = {
     .marker = "D",
     .closed_forms = "mean, cost",
     .unbiased = 1,
+    .segments = 1,
     .param_count = 2,
     .params = {{"steps", "lookups per comb", "M", 1, 1.0, 4096.0, 0, 1.0, 32.0, 0},
                {"p_z", "probability of order 0", "p_z", 0, 0.0, 0.999999, 1, 0.05, 0.95, 0}},
@@ -314,6 +326,7 @@ static const struct estimator tl_unbiased_ray_marching_estimator = {
     .own_sampling = "combs",
     .kernel_params = urm_kernel_params,
     .expected_points = urm_expected_points,
+    .segment_steps = urm_segment_steps,
     .points_quantile = urm_points_quantile,
     .cost_variance = urm_cost_variance,
     .log_weight_bound = urm_log_weight_bound,

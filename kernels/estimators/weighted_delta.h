@@ -10,6 +10,7 @@
 
 #define TL_weighted_delta_POINTS TL_POINTS_PROCESS
 #define TL_weighted_delta_DECISIONS(sampling) TL_DECISIONS_EVERY_POINT
+#define TL_weighted_delta_SEGMENT_WALK TL_WALK_MAJORANT
 
 typedef struct {
     tl_real mubar, mu_c, step_scale;
