@@ -45,7 +45,7 @@ for e, r in best.items():
     if r["control"] != "-":
         assert meta["image_choice"].endswith(f"control {r['control']}"), meta["image_choice"]
     assert m["best"][e]["majorant_grid"] == grid and m["best"][e]["control"] == r["control"]
-    assert set(m["efficiency_by_grid"][e]) == ({"1", "4"} if e in ("rrt", "delta") else {"1"})
+    assert set(m["efficiency_by_grid"][e]) == {"1", "4"}  # every estimator runs on segments
 with open(d / "figure5.png", "rb") as f:
     head = f.read(24)
 assert list(struct.unpack(">II", head[16:24])) == m["image_size_px"], m["image_size_px"]

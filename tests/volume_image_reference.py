@@ -4,7 +4,8 @@ NanoVDB, read back with Debian's pyopenvdb; every pixel's ray computed here from
 its exact transmittance against the T column, and the closed forms of scripts/reference.py
 (numpy, no code shared with the program) at the run's fixed parameters against the reference
 columns, to 1e-9; on majorant grids, each ray's segments found here from the voxels and the
-closed forms summed over them, to 1e-9; the measured means against them by
+closed forms summed over them (RRT's, delta's, weighted delta tracking's, and ray marching's
+in the majorant's depth), to 1e-9; the measured means against them by
 tests/check_plane.c.
 
     python3 volume_image_reference.py TRACKLAB CHECK_PLANE VOLUME_FIXTURES REFERENCE_PY
@@ -200,10 +201,67 @@ def majorant_cells_of(grid, cells, scale):
     return top, mean, edges, n
 
 
-def segment_columns(estimator, grid, view, u, v, scale, cells, control):
+def linear_pieces(z, mu, a, b, levels=()):
+    """[a, b] cut at the knots (mu is linear between them) and where mu crosses one of the
+    levels, each piece with its Gauss-Legendre nodes (8) and weights: (x, w) pairs."""
+    nodes, weights = np.polynomial.legendre.leggauss(8)
+    cut = list(np.union1d(z[(z > a) & (z < b)], [a, b]))
+    for p, q in zip(list(cut[:-1]), list(cut[1:])):
+        mp, mq = np.interp([p, q], z, mu)
+        cut += [p + (level - mp) / (mq - mp) * (q - p) for level in levels
+                if (mp - level) * (mq - level) < 0.0]
+    cut = np.unique(cut)
+    for p, q in zip(cut[:-1], cut[1:]):
+        yield 0.5 * (p + q) + 0.5 * (q - p) * nodes, 0.5 * (q - p) * weights
+
+
+def weighted_delta_a2(z, mu, bounds, rates, controls):
+    """log E[(Y/T)^2] of weighted delta tracking on the segments: sum_i mubar_i int_i
+    (|1 - a| (|a| + |1 - a|) - 1 + 2 a), a = (mu - mu_c,i) / mubar_i, exact per piece
+    between the kinks at a = 0 and 1 (a polynomial of degree 2 there)."""
+    total = 0.0
+    for s, (rate, c) in enumerate(zip(rates, controls)):
+        if rate <= 0.0:
+            continue
+        for x, w in linear_pieces(z, mu, bounds[s], bounds[s + 1], (c, c + rate)):
+            a = (np.interp(x, z, mu) - c) / rate
+            total += float(np.sum(w * rate * (abs(1 - a) * (abs(a) + abs(1 - a)) - 1 + 2 * a)))
+    return total
+
+
+def ray_marching_moments(z, mu, bounds, rates, steps):
+    """Ray marching in the majorant's depth: M strata of y = (majorant depth) / Lambda, each
+    cut into its segments' pieces, where mu' = Lambda mu / mubar_i and dy = mubar_i / Lambda
+    dz; the mean prod_j E[exp(-mu'/M)] and the variance from each stratum's own."""
+    lengths = rates * np.diff(bounds)
+    total = float(np.sum(lengths))
+    starts = np.concatenate(([0.0], np.cumsum(lengths))) / total
+    log_mean, log_relative = 0.0, 0.0
+    for j in range(steps):
+        ya, yb = j / steps, (j + 1) / steps
+        values, weights = [], []
+        for s, rate in enumerate(rates):
+            lo, hi = max(ya, starts[s]), min(yb, starts[s + 1])
+            if rate <= 0.0 or not hi > lo:
+                continue
+            xa = bounds[s] + (lo - starts[s]) * total / rate
+            xb = min(bounds[s + 1], bounds[s] + (hi - starts[s]) * total / rate)
+            for x, w in linear_pieces(z, mu, xa, xb):
+                values.append(total * np.interp(x, z, mu) / rate)
+                weights.append(w * rate / total)
+        e, w = np.exp(-np.concatenate(values) / steps), steps * np.concatenate(weights)
+        mean = float(np.sum(w * e))
+        log_mean += math.log(mean)
+        log_relative += math.log1p(float(np.sum(w * (e - mean) ** 2)) / mean ** 2)
+    mean = math.exp(log_mean)
+    return mean, mean * mean * math.expm1(log_relative)
+
+
+def segment_columns(estimator, grid, view, u, v, scale, cells, control, steps):
     """The ray's segments through the cells and the closed forms over them, from the voxels:
     rrt's variance T^2 expm1(sum_i int_i (mu - mu_c,i)^2 / mubar_i) and cost sum_i mubar_i
-    |i|; delta's cost int mubar(z) exp(-int_0^z mu)."""
+    |i|; delta's cost int mubar(z) exp(-int_0^z mu); weighted delta tracking's variance;
+    ray marching's mean and variance in the majorant's depth."""
     axis, sign = "xyz".index(view[1]), 1 if view[0] == "+" else -1
     z, mu = ray_knots(grid, axis, sign, u, v, scale)
     top, mean, edges, n = majorant_cells(grid, cells, scale)
@@ -238,10 +296,19 @@ def segment_columns(estimator, grid, view, u, v, scale, cells, control):
             depth_so_far += 0.5 * (b - a) * (ma + mb)
     t = math.exp(-depth_so_far)
     majorant_depth = float(np.sum(rates * np.diff(bounds)))
+    control_depth = float(np.sum(controls * np.diff(bounds)))
     if estimator == "rrt":
-        return {"mubar": majorant_depth, "mu_c": float(np.sum(controls * np.diff(bounds))),
-                "ref_mean": t, "ref_variance": t * t * math.expm1(residual),
-                "ref_cost": majorant_depth}, depth_so_far
+        return {"mubar": majorant_depth, "mu_c": control_depth, "ref_mean": t,
+                "ref_variance": t * t * math.expm1(residual), "ref_cost": majorant_depth}, \
+            depth_so_far
+    if estimator == "weighted-delta":
+        a2 = weighted_delta_a2(z, mu, bounds, rates, controls)
+        return {"mubar": majorant_depth, "mu_c": control_depth, "ref_mean": t,
+                "ref_variance": t * t * math.expm1(a2)}, depth_so_far
+    if estimator == "ray-marching":
+        m, variance = ray_marching_moments(z, mu, bounds, rates, steps) if depth_so_far > 0.0 \
+            else (1.0, 0.0)
+        return {"ref_mean": m, "ref_variance": variance, "ref_cost": float(steps)}, depth_so_far
     return {"mubar": majorant_depth, "ref_mean": t, "ref_variance": t * (1.0 - t),
             "ref_cost": walk}, depth_so_far
 
@@ -259,7 +326,8 @@ def check_segments(path, label, grid, view, scale, estimator, cells, control, wo
     worst = 0.0
     for row in rows:
         u, v = float(row["u"]), float(row["v"])
-        ours, depth = segment_columns(estimator, grid, view, u, v, scale, cells, control)
+        steps = int(float(row["steps"])) if "steps" in row else 0
+        ours, depth = segment_columns(estimator, grid, view, u, v, scale, cells, control, steps)
         if depth == 0.0:
             continue  # empty: checked above
         for k, value in ours.items():
@@ -297,7 +365,9 @@ with tempfile.TemporaryDirectory() as work:
     # exact means, the cells the ray crosses) and the closed forms summed over them.
     cloud = vdb.read(volumes[1][1], "density")
     for estimator, view, cells, control in (("rrt", "+z", 16, "mean"), ("rrt", "-x", 8, "none"),
-                                             ("delta", "+y", 16, None)):
+                                             ("delta", "+y", 16, None),
+                                             ("weighted-delta", "+z", 16, "mean"),
+                                             ("ray-marching", "-x", 8, None)):
         check_segments(volumes[1][1], f"cloud {view}", cloud, view, 3.0, estimator, cells,
                        control, work)
 
