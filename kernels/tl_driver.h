@@ -112,7 +112,7 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
             tl_vmask inside = going & TL_E(next)(&state, going, u[j], decision[j], &x, &params);
 #endif
 #if TL_E_HAS_OWN
-            if (!uses_process && profile->segment_count) /* own points are majorant depths */
+            if (!uses_process && profile->segment_count) /* own points are depths of the walk */
                 x = tl_segment_place(&process, inside, x);
 #endif
             tl_vreal mu = tl_profile_eval(profile, x);

@@ -4,8 +4,8 @@ NanoVDB, read back with Debian's pyopenvdb; every pixel's ray computed here from
 its exact transmittance against the T column, and the closed forms of scripts/reference.py
 (numpy, no code shared with the program) at the run's fixed parameters against the reference
 columns, to 1e-9; on majorant grids, each ray's segments found here from the voxels and the
-closed forms summed over them (RRT's, delta's, weighted delta tracking's, and ray marching's
-in the majorant's depth), to 1e-9; the measured means against them by
+closed forms summed over them (RRT's, delta's, weighted delta and next-flight tracking's, and
+ray marching's in the majorant's depth), to 1e-9; the measured means against them by
 tests/check_plane.c.
 
     python3 volume_image_reference.py TRACKLAB CHECK_PLANE VOLUME_FIXTURES REFERENCE_PY
@@ -257,11 +257,47 @@ def ray_marching_moments(z, mu, bounds, rates, steps):
     return mean, mean * mean * math.expm1(log_relative)
 
 
+def linear_integrals(r0, slope, d):
+    """int_0^d r and int_0^d r^2 of the linear r = r0 + slope t."""
+    return d * (r0 + 0.5 * slope * d), r0 * r0 * d + r0 * slope * d * d + slope ** 2 * d ** 3 / 3.0
+
+
+def next_flight_variance(z, mu, bounds, rates, controls):
+    """Next-flight tracking's variance on the segments, from its renewal equation (local in
+    t): exp(-2 C) int_0^1 exp(-B(t)) mubar (a - r m / mubar)^2 dt with r = mu - mu_c,i,
+    B = int_0^t (2 r - r^2 / mubar), a = exp(-(majorant depth from t to 1)), m = exp(-int_t^1
+    r), C the controls' depth; the running integrals exact on each linear piece (r linear),
+    the outer one by Gauss-Legendre."""
+    residual_depth = sum(float(np.sum(w * (np.interp(x, z, mu) - c)))
+                         for s, c in enumerate(controls)
+                         for x, w in linear_pieces(z, mu, bounds[s], bounds[s + 1]))
+    majorant_depth = float(np.sum(rates * np.diff(bounds)))
+    b, r_before, m_before, total = 0.0, 0.0, 0.0, 0.0
+    for s, (rate, c) in enumerate(zip(rates, controls)):
+        cut = np.union1d(z[(z > bounds[s]) & (z < bounds[s + 1])], bounds[s:s + 2])
+        for p, q in zip(cut[:-1], cut[1:]):
+            rp, rq = np.interp([p, q], z, mu) - c
+            k = (rq - rp) / (q - p)
+            for x, w in linear_pieces(z, mu, p, q) if rate > 0.0 else ():
+                d = x - p
+                r1, r2 = linear_integrals(rp, k, d)
+                beta = b + 2.0 * r1 - r2 / rate
+                a = np.exp(-(majorant_depth - m_before - rate * d))
+                m = np.exp(-(residual_depth - r_before - r1))
+                term = a - (rp + k * d) * m / rate
+                total += float(np.sum(w * np.exp(-beta) * rate * term ** 2))
+            r1, r2 = linear_integrals(rp, k, q - p)
+            b += 2.0 * r1 - r2 / rate if rate > 0.0 else 0.0
+            r_before += r1
+            m_before += rate * (q - p)
+    return math.exp(-2.0 * float(np.sum(controls * np.diff(bounds)))) * total
+
+
 def segment_columns(estimator, grid, view, u, v, scale, cells, control, steps):
     """The ray's segments through the cells and the closed forms over them, from the voxels:
     rrt's variance T^2 expm1(sum_i int_i (mu - mu_c,i)^2 / mubar_i) and cost sum_i mubar_i
-    |i|; delta's cost int mubar(z) exp(-int_0^z mu); weighted delta tracking's variance;
-    ray marching's mean and variance in the majorant's depth."""
+    |i|; delta's cost int mubar(z) exp(-int_0^z mu); weighted delta tracking's and next-flight
+    tracking's variances; ray marching's mean and variance in the majorant's depth."""
     axis, sign = "xyz".index(view[1]), 1 if view[0] == "+" else -1
     z, mu = ray_knots(grid, axis, sign, u, v, scale)
     top, mean, edges, n = majorant_cells(grid, cells, scale)
@@ -305,6 +341,10 @@ def segment_columns(estimator, grid, view, u, v, scale, cells, control, steps):
         a2 = weighted_delta_a2(z, mu, bounds, rates, controls)
         return {"mubar": majorant_depth, "mu_c": control_depth, "ref_mean": t,
                 "ref_variance": t * t * math.expm1(a2)}, depth_so_far
+    if estimator == "next-flight":
+        return {"mubar": majorant_depth, "mu_c": control_depth, "ref_mean": t,
+                "ref_variance": next_flight_variance(z, mu, bounds, rates, controls),
+                "ref_cost": majorant_depth}, depth_so_far
     if estimator == "ray-marching":
         m, variance = ray_marching_moments(z, mu, bounds, rates, steps) if depth_so_far > 0.0 \
             else (1.0, 0.0)
@@ -367,6 +407,7 @@ with tempfile.TemporaryDirectory() as work:
     for estimator, view, cells, control in (("rrt", "+z", 16, "mean"), ("rrt", "-x", 8, "none"),
                                              ("delta", "+y", 16, None),
                                              ("weighted-delta", "+z", 16, "mean"),
+                                             ("next-flight", "+y", 8, "mean"),
                                              ("ray-marching", "-x", 8, None)):
         check_segments(volumes[1][1], f"cloud {view}", cloud, view, 3.0, estimator, cells,
                        control, work)
