@@ -111,10 +111,10 @@ TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
 #define TL_SEGMENT_STEP()
 #endif
 
-/* From point x in segment s, the point a majorant optical depth of `depth` further, and its
- * segment; past the last segment, 2 (outside) and segment_count. Segments of majorant 0
- * are crossed at no depth. Each iteration either places the point or crosses a segment:
- * the walk's time per sample, which the host predicts (core/segments.h). */
+/* From point x in segment s, the point a depth of the walk (the majorant's, or the
+ * support's) of `depth` further, and its segment; past the last segment, 2 (outside) and
+ * segment_count. Segments of rate 0 are crossed at no depth. Each iteration either places the point
+ * or crosses a segment: the walk's time per sample, which the host predicts (core/segments.h). */
 TL_FUNC tl_real tl_segment_advance(const tl_process *walk, tl_real x, tl_u32 *s, tl_real depth)
 {
     const tl_profile *p = walk->profile;
@@ -173,7 +173,7 @@ TL_FUNC tl_real tl_segment_last_point(const tl_profile *p, tl_u32 *s)
     return p->segment_z[*s + 1u];
 }
 
-/* An estimator's own points y (fractions of the majorant's depth) placed on the ray, lane
+/* An estimator's own points y (fractions of the walk's depth) placed on the ray, lane
  * by lane for the lanes in `live`: the walk goes on from the lane's last point where y lies
  * beyond it (a comb's points come in order) and starts from 0 otherwise. */
 TL_FUNC tl_vreal tl_segment_place(tl_process *p, tl_vmask live, tl_vreal y)
