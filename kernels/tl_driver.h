@@ -11,6 +11,9 @@
  *                      uniform beside each point's), or TL_DECISIONS_FIRST_BLOCK (only the
  *                      first four points of a sample read theirs: the driver draws decisions
  *                      only when some lane is at its first block, the other lanes' being unread)
+ *   TL_NAME_SEGMENT_WALK  on majorant segments, the coordinate of its own points:
+ *                      TL_WALK_MAJORANT (the majorant's depth; the only one for collisions)
+ *                      or TL_WALK_SUPPORT (the length of the ray's support, tl_process.h)
  *   tl_NAME_params     per-configuration constants, from tl_NAME_prepare(params, config,
  *                      sampling)
  *   tl_NAME_state      per-lane state of a sample
@@ -24,6 +27,8 @@
  *                      mu = mu(x) on the lanes in `at`; returns the lanes whose sample goes on
  *   tl_NAME_finish(state, lanes, params)    the weight of the samples ending on `lanes`
  * The host scales the weight by the estimator's factor (exp(-mu_c) for RRT) in double.
+ * On a ray with majorant segments every estimator sees the homogeneous problem the ray maps
+ * to (tl_process.h): collisions of constant rate Lambda, points and mu in its coordinate.
  *
  * Each lane runs one sample; a lane whose sample ends takes the next sample of the chunk at
  * once (lane l runs samples l, l + TL_LANES, ...). Every iteration draws four uniforms per
@@ -68,13 +73,20 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
     tl_lane_totals_clear(&totals);
     TL_E(state) state;
     TL_E(start)(&state, (tl_vmask)-1, &params); /* every lane, so none is left undefined */
+    /* Estimators with their own points use the process only for its walk through the
+     * segments (tl_segment_place). */
 #if TL_E_HAS_PROCESS
     const int uses_process = !TL_E_HAS_OWN || sampling != TL_SAMPLING_OWN;
     tl_process process;
-    tl_process_init(&process, sampling, TL_E(step_scale)(&params), profile);
+    tl_process_init(&process, sampling, TL_E(step_scale)(&params), profile,
+                    TL_E_MACRO(TL_DRIVER_NAME, SEGMENT_WALK));
     if (uses_process)
         tl_process_start(&process, active, config, thresholds, low + offset, high, seed, stream);
 #else
+    const int uses_process = 0;
+    tl_process process;
+    tl_process_init(&process, sampling, (tl_real)1, profile,
+                    TL_E_MACRO(TL_DRIVER_NAME, SEGMENT_WALK));
     (void)thresholds;
 #endif
     tl_vmask going = active;
@@ -99,11 +111,13 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
 #else
             tl_vmask inside = going & TL_E(next)(&state, going, u[j], decision[j], &x, &params);
 #endif
-            tl_vreal mu = tl_profile_eval(profile, x);
-#if TL_E_HAS_PROCESS
-            if (profile->segment_count) /* only for estimators that declare segments */
-                mu = tl_segment_residual(&process, mu);
+#if TL_E_HAS_OWN
+            if (!uses_process && profile->segment_count) /* own points are depths of the walk */
+                x = tl_segment_place(&process, inside, x);
 #endif
+            tl_vreal mu = tl_profile_eval(profile, x);
+            if (profile->segment_count)
+                tl_segment_view(&process, &x, &mu);
             going = inside & TL_E(collide)(&state, inside, x, mu, decision[j], &params);
             points += TL_ONES(TL_IMASK(inside));
         }
@@ -127,6 +141,8 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
         if (uses_process)
             tl_process_start(&process, fresh, config, thresholds, low + offset, high, seed, stream);
 #endif
+        if (!uses_process)
+            tl_segment_restart(&process, fresh);
     }
     tl_lane_totals_write(&totals, out);
 }

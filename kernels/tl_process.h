@@ -11,16 +11,34 @@
 /* With majorant segments (tl_profile.h) the rate is piecewise constant: a point is where
  * the majorant's optical depth from 0 reaches that of a unit-rate process, found by walking
  * the segments as pbrt-v4's SampleT_maj walks its DDA, one uniform per point, so that the
- * draws of a sample do not depend on how many segments its flights cross. */
+ * draws of a sample do not depend on how many segments its flights cross.
+ *
+ * Estimators see such a ray as the homogeneous problem it maps to (tl_segment_view): the
+ * coordinate y = (majorant depth to x) / Lambda, Lambda the majorant's whole depth, turns the
+ * collisions into a process of constant rate Lambda on [0, 1], and int (mu - mu_c,i) dx into
+ * int mu' dy with mu' = Lambda (mu - mu_c,i) / mubar_i. Every estimator then runs on segments
+ * unchanged, with mubar Lambda and control 0 (the host scales by exp(-sum_i mu_c,i |i|)); an
+ * estimator's own points are taken as values of y and placed on the ray by the same walk.
+ * An estimator whose own points walk the support (TL_WALK_SUPPORT) sees the same map with
+ * rate 1 on every segment of positive majorant and 0 on the others. */
 typedef struct {
     tl_u32 sampling;    /* TL_SAMPLING_TRACKING or TL_SAMPLING_POISSON */
     tl_vuint remaining; /* Poisson: points still to come */
     tl_vreal x;         /* tracking: the last collision */
     tl_real step_scale; /* 1 / mubar */
     const tl_profile *profile;
+    tl_u32 walk;         /* TL_WALK_MAJORANT, or TL_WALK_SUPPORT for own points */
     tl_vuint segment;    /* with segments: the last point's */
-    tl_real total_depth; /* with segments: the majorant's optical depth over [0, 1] */
+    tl_vreal depth;      /* with segments: the walk's depth from 0 to it (the majorant's) */
+    tl_real total_depth; /* with segments: the walk's depth over [0, 1] */
 } tl_process;
+
+/* Segment s's rate in the walk: its majorant, or 1 on the support. */
+TL_FUNC tl_real tl_segment_rate(const tl_process *p, tl_u32 s)
+{
+    tl_real rate = p->profile->segment_rate[s];
+    return p->walk == TL_WALK_SUPPORT ? (rate > (tl_real)0 ? (tl_real)1 : (tl_real)0) : rate;
+}
 
 /* Poisson(mean / pieces) by inversion of one 32-bit word w: the least k with w <= t_k, where
  * the host tabulated t_k = 2^32 (1 - P(K > k)) - 1 in double (host/core/poisson.c). Integer
@@ -71,18 +89,20 @@ TL_FUNC tl_vuint tl_poisson_count(const TL_GLOBAL tl_config *config,
 
 /* The kernel passes its compile-time sampling, so the branches on it fold away there. */
 TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
-                             const tl_profile *profile)
+                             const tl_profile *profile, tl_u32 walk)
 {
     p->sampling = sampling;
     p->step_scale = step_scale;
     p->remaining = 0u;
     p->x = (tl_real)0;
     p->profile = profile;
+    p->walk = walk;
     p->segment = 0u;
+    p->depth = (tl_real)0;
     p->total_depth = (tl_real)0;
     for (tl_u32 i = 0; i < profile->segment_count; i++)
         p->total_depth +=
-            profile->segment_rate[i] * (profile->segment_z[i + 1u] - profile->segment_z[i]);
+            tl_segment_rate(p, i) * (profile->segment_z[i + 1u] - profile->segment_z[i]);
 }
 
 /* A test counts the iterations of the segment walk through this (tests/test_segment_steps.c);
@@ -91,17 +111,19 @@ TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
 #define TL_SEGMENT_STEP()
 #endif
 
-/* From point x in segment s, the point a majorant optical depth of `depth` further, and its
- * segment; past the last segment, 2 (outside) and segment_count. Segments of majorant 0
- * are crossed at no depth. Each iteration either places the point or crosses a segment:
- * the walk's time per sample, which the host predicts (core/segments.h). */
-TL_FUNC tl_real tl_segment_advance(const tl_profile *p, tl_real x, tl_u32 *s, tl_real depth)
+/* From point x in segment s, the point a depth of the walk (the majorant's, or the
+ * support's) of `depth` further, and its segment; past the last segment, 2 (outside) and
+ * segment_count. Segments of rate 0 are crossed at no depth. Each iteration either places the point
+ * or crosses a segment: the walk's time per sample, which the host predicts (core/segments.h). */
+TL_FUNC tl_real tl_segment_advance(const tl_process *walk, tl_real x, tl_u32 *s, tl_real depth)
 {
+    const tl_profile *p = walk->profile;
     while (*s < p->segment_count) {
         TL_SEGMENT_STEP();
-        tl_real end = p->segment_z[*s + 1u], room = (end - x) * p->segment_rate[*s];
+        tl_real end = p->segment_z[*s + 1u], rate = tl_segment_rate(walk, *s);
+        tl_real room = (end - x) * rate;
         if (depth < room)
-            return TL_FMIN(x + depth / p->segment_rate[*s], end);
+            return TL_FMIN(x + depth / rate, end);
         depth -= room;
         x = end;
         *s += 1u;
@@ -115,10 +137,11 @@ TL_FUNC tl_real tl_segment_advance(const tl_profile *p, tl_real x, tl_u32 *s, tl
  * Poisson count used up) and the rest of the block's draws are not theirs to walk. */
 TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
 {
-    tl_real at[TL_LANES], draw[TL_LANES];
+    tl_real at[TL_LANES], draw[TL_LANES], depth[TL_LANES];
     tl_u32 segment[TL_LANES], walks[TL_LANES];
     TL_VSTORE(p->x, at);
     TL_VSTORE(u, draw);
+    TL_VSTORE(p->depth, depth);
     TL_VSTORE(p->segment, segment);
     TL_VSTORE(TL_ONES(TL_IMASK(live)), walks);
     for (int i = 0; i < TL_LANES; i++) {
@@ -126,32 +149,85 @@ TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
             continue;
         if (p->sampling == TL_SAMPLING_POISSON) {
             segment[i] = 0u;
-            at[i] =
-                tl_segment_advance(p->profile, (tl_real)0, &segment[i], draw[i] * p->total_depth);
+            depth[i] = draw[i] * p->total_depth;
+            at[i] = tl_segment_advance(p, (tl_real)0, &segment[i], depth[i]);
         } else {
-            at[i] = tl_segment_advance(p->profile, at[i], &segment[i], -TL_LOG(draw[i]));
+            tl_real step = -TL_LOG(draw[i]);
+            depth[i] += step;
+            at[i] = tl_segment_advance(p, at[i], &segment[i], step);
         }
     }
     p->segment = TL_VLOAD(segment);
+    p->depth = TL_VLOAD(depth);
     return TL_VLOAD(at);
 }
 
-/* mu at the lanes' last points as the estimator sees it with segments: the residual
- * (mu - mu_c,i) / mubar_i of the point's segment i, for an estimator run with mubar 1 and
- * mu_c 0, whose update then is the segment's. Lanes past the last segment get 0. */
-TL_FUNC tl_vreal tl_segment_residual(const tl_process *p, tl_vreal mu)
+/* The end of the last segment with a majorant, and that segment in *s: where an own point
+ * at y = 1 lies (the walk crosses a segment whose depth it reaches, and so runs past the
+ * ray's end there, as it may by rounding just below). */
+TL_FUNC tl_real tl_segment_last_point(const tl_profile *p, tl_u32 *s)
+{
+    *s = p->segment_count - 1u;
+    while (*s > 0u && !(p->segment_rate[*s] > (tl_real)0))
+        *s -= 1u;
+    return p->segment_z[*s + 1u];
+}
+
+/* An estimator's own points y (fractions of the walk's depth) placed on the ray, lane
+ * by lane for the lanes in `live`: the walk goes on from the lane's last point where y lies
+ * beyond it (a comb's points come in order) and starts from 0 otherwise. */
+TL_FUNC tl_vreal tl_segment_place(tl_process *p, tl_vmask live, tl_vreal y)
+{
+    tl_real at[TL_LANES], target[TL_LANES], depth[TL_LANES];
+    tl_u32 segment[TL_LANES], walks[TL_LANES];
+    TL_VSTORE(p->x, at);
+    TL_VSTORE(y * p->total_depth, target);
+    TL_VSTORE(p->depth, depth);
+    TL_VSTORE(p->segment, segment);
+    TL_VSTORE(TL_ONES(TL_IMASK(live)), walks);
+    for (int i = 0; i < TL_LANES; i++) {
+        if (!walks[i])
+            continue;
+        if (!(target[i] >= depth[i])) {
+            at[i] = depth[i] = (tl_real)0;
+            segment[i] = 0u;
+        }
+        at[i] = tl_segment_advance(p, at[i], &segment[i], target[i] - depth[i]);
+        if (segment[i] >= p->profile->segment_count)
+            at[i] = tl_segment_last_point(p->profile, &segment[i]);
+        depth[i] = target[i];
+    }
+    p->x = TL_VLOAD(at);
+    p->segment = TL_VLOAD(segment);
+    p->depth = TL_VLOAD(depth);
+    return p->x;
+}
+
+/* The lanes' last points as the estimator sees them with segments (the homogeneous problem
+ * above): y = depth / Lambda in *x and mu' = Lambda (mu - mu_c,i) / mubar_i in *mu, i the
+ * point's segment. Lanes past the last segment get mu' = 0. */
+TL_FUNC void tl_segment_view(const tl_process *p, tl_vreal *x, tl_vreal *mu)
 {
     tl_real value[TL_LANES];
     tl_u32 segment[TL_LANES];
-    TL_VSTORE(mu, value);
+    TL_VSTORE(*mu, value);
     TL_VSTORE(p->segment, segment);
     for (int i = 0; i < TL_LANES; i++) {
         tl_u32 s = segment[i];
-        value[i] = s < p->profile->segment_count
-                       ? (value[i] - p->profile->segment_control[s]) / p->profile->segment_rate[s]
-                       : (tl_real)0;
+        value[i] = s < p->profile->segment_count ? (value[i] - p->profile->segment_control[s]) /
+                                                       tl_segment_rate(p, s) * p->total_depth
+                                                 : (tl_real)0;
     }
-    return TL_VLOAD(value);
+    *mu = TL_VLOAD(value);
+    *x = p->depth / p->total_depth;
+}
+
+/* Puts the walk of the lanes in `lanes` back to the start of the ray (a fresh sample). */
+TL_FUNC void tl_segment_restart(tl_process *p, tl_vmask lanes)
+{
+    p->x = lanes ? (tl_real)0 : p->x;
+    p->depth = lanes ? (tl_real)0 : p->depth;
+    p->segment = TL_IMASK(lanes) ? 0u : p->segment;
 }
 
 /* Starts a fresh sample on the lanes in `lanes`. */
@@ -164,8 +240,7 @@ TL_FUNC void tl_process_start(tl_process *p, tl_vmask lanes, const TL_GLOBAL tl_
             tl_poisson_count(config, thresholds, lanes, sample_low, sample_high, seed, stream);
         p->remaining = TL_IMASK(lanes) ? fresh : p->remaining;
     } else {
-        p->x = lanes ? (tl_real)0 : p->x;
-        p->segment = TL_IMASK(lanes) ? 0u : p->segment;
+        tl_segment_restart(p, lanes);
     }
 }
 

@@ -13,7 +13,8 @@ if "$TRACKLAB" sweep -q --volume cloud --density-scale 3 --size 8x8 --samples 40
 rows = list(csv.DictReader(open(sys.argv[1])))
 cases = [(r["estimator"], r["majorant_grid"], r["control"]) for r in rows]
 want = [("rrt", "1", "mean"), ("rrt", "1", "none"), ("rrt", "4", "mean"), ("rrt", "4", "none"),
-        ("delta", "1", "-"), ("delta", "4", "-"), ("ray-marching", "1", "-")]
+        ("delta", "1", "-"), ("delta", "4", "-"), ("ray-marching", "1", "-"),
+        ("ray-marching", "4", "-")]
 assert cases == want, cases
 for r in rows:
     z = float(r["error_z"])
@@ -30,7 +31,7 @@ fi
 
 # Equal rows (the cloud's minorant is 0, so control min is none): one best, the first.
 if "$TRACKLAB" sweep -q --volume cloud --density-scale 3 --size 4x4 --samples 1024 \
-    --control none,min --estimators weighted-delta --csv tie.csv &&
+    --majorant-grid 1 --control none,min --estimators weighted-delta --csv tie.csv &&
     [ "$(csv_columns tie.csv control best | tr '\n' ' ')" = "none 1 min 0 " ] &&
     [ "$(csv_columns tie.csv error | sort -u | wc -l)" -eq 1 ]; then
     pass
@@ -42,7 +43,5 @@ expect_status 2 "sweep needs --volume" -- sweep --csv x.csv
 expect_status 2 "--majorant-grid 1,,4: give up to 16 cell counts" -- \
     sweep --volume cloud --majorant-grid 1,,4 --csv x.csv
 expect_status 2 "--control" -- sweep --volume cloud --control max --csv x.csv
-expect_status 2 "no estimator of --estimators runs on these majorant grids" -- \
-    sweep --volume cloud --estimators jackknife --majorant-grid 4 --csv x.csv
 expect_status 2 "--out x.csv" -- sweep --volume cloud --out x.csv
 finish

@@ -40,6 +40,17 @@ double segment_control_depth(const struct profile *p);
  * first real collision: int rate(z) exp(-int_0^z mu) dz (the majorants bound mu). */
 double segment_walk_cost(const struct profile *p);
 
+/* The segment holding z, walking on from segment s (for points in order; no quadrature
+ * panel straddles a boundary, since boundaries are knots). */
+int segment_at(const struct profile *p, double z, int s);
+
+/* A walk at the segments' rates absorbed at rate absorption(mu - mu_c,i, mubar_i), with
+ * kinks at most where (mu - mu_c,i) / mubar_i crosses 0 and 1 (weighted delta tracking): its
+ * expected lookups int rate(z) exp(-int_0^z absorption) dz, and in *reached the expected
+ * segment ends it reaches, sum_i exp(-int_0^{z_i+1} absorption). */
+double segment_absorbed_walk(const struct profile *p, double (*absorption)(double, double),
+                             double *reached);
+
 /* Whether every segment's majorant bounds mu in it. */
 int segments_bound(const struct profile *p);
 
@@ -60,5 +71,26 @@ int segments_bound(const struct profile *p);
 double segment_steps_through(const struct profile *p);
 double segment_steps_uniform(const struct profile *p);
 double segment_steps_absorbed(const struct profile *p);
+
+/* The same for an estimator's own points (tl_segment_place), `points` of them a sample (at
+ * least 1), each independent and uniform in the majorant's depth (the power series' orders):
+ * a point walks on from the one before where it lies beyond it, else from 0, so the end of
+ * segment i, at depth fraction b_i, is crossed with probability 1 - b_i by the first point
+ * and (1 - b_i^2) / 2 by each later one (by the first of an independent pair, or from 0). */
+double segment_steps_own_uniform(const struct profile *p, double points);
+
+/* The same for `combs` stratified combs of M points each a sample (ray marching's, the
+ * jackknife's two, unbiased ray marching's 1 + K), point j of a comb at y = (j + u) / M in
+ * the walk's coordinate (TL_WALK_*, kernels/tl_common.h): within a comb each point walks on
+ * from the one before, so a comb crosses every segment end below its last point, that end
+ * at b_i with probability 1 - clamp(M b_i - M + 1, 0, 1); from M = 2 on a comb's first
+ * point lies below the last comb's last and walks from 0, and combs of one point are
+ * independent uniform points. combs may be an expected count (unbiased ray marching's). */
+double segment_steps_combs(const struct profile *p, unsigned walk, int strata, double combs);
+
+/* Segment i's rate in a walk of TL_WALK_* (its majorant, or 1 on the support), and the
+ * walk's whole depth. */
+double segment_walk_rate(const struct profile *p, int i, unsigned walk);
+double segment_walk_depth(const struct profile *p, unsigned walk);
 
 #endif
