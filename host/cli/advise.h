@@ -4,6 +4,7 @@
 #define TL_CLI_ADVISE_H
 
 #include "cli/arguments.h"
+#include "cli/volume_request.h"
 #include "core/optimise.h"
 
 #include <stdio.h>
@@ -59,25 +60,34 @@ const char *advice_parameters(const struct advice *a);
  * or "-" (the estimator takes none). */
 const char *advice_control(const struct advice *a);
 
-/* What the search over majorant grids works on: a volume's medium (an image's rays, or one
- * ray) and what the options fix. */
-struct grid_search {
-    const struct parsed_args *args; /* the volume and view */
-    const struct profile *plain;    /* the medium's rays, without segments */
-    const double *points;           /* each one's point (u, v) in the view */
-    int count;
-    int cells[24], cell_count; /* the grids above one cell to search */
-    int control;               /* --control's kind, or -1: every kind is searched */
-    double scale;              /* --majorant-scale, or NaN: searched */
-    double bound;              /* one cell's majorant at scale 1, in the rays' units */
+/* One majorant grid's rays, and the medium the closed forms sum over: its contexts. */
+struct grid_medium {
+    struct grid_rays rays;
+    struct estimator_context *contexts;
+    struct advise_medium medium;
 };
 
+/* What the search over majorant grids works on: a volume's medium (an image's rays, or one
+ * ray) through each grid above one cell, built once for every estimator and every budget
+ * round, and what the options fix. */
+struct grid_search {
+    struct grid_medium grids[24]; /* of 2, 4, ... cells per axis, or --majorant-grid's */
+    int grid_count;
+    int control;  /* --control's kind, or -1: every kind is searched */
+    double scale; /* --majorant-scale, or NaN: searched */
+    double bound; /* one cell's majorant at scale 1, in the rays' units */
+};
+
+/* Adds the rays through the next grid (the search keeps and frees them). */
+void grid_search_add(struct grid_search *g, const struct grid_rays *rays);
+/* The rays through the grid of `cells` per axis, or NULL where it is not searched. */
+struct grid_rays *grid_search_rays(struct grid_search *g, int cells);
+void grid_search_free(struct grid_search *g);
+
 /* Each advice with on_grid set that the grids' closed forms predict more efficient than its
- * own takes that grid, control and scale (every grid's rays are built once, for every
- * estimator); the prediction's mubar and mu_c become the rays' mean majorant and control
- * optical depths. */
-void advise_grids(const struct grid_search *g, struct advice **advice, int count,
-                  const struct budget *b);
+ * own takes that grid, control and scale; the prediction's mubar and mu_c become the rays'
+ * mean majorant and control optical depths. */
+void advise_grids(struct grid_search *g, struct advice **advice, int count, const struct budget *b);
 
 struct advise_report {
     const char *profile;

@@ -60,23 +60,6 @@ static int scale_at_edge(const struct grid_search *g, const struct estimator *e,
            (e->unbiased && fabs(log(scale / lo)) <= 1e-6 * width);
 }
 
-/* The prediction's mubar and mu_c: the rays' mean majorant and control depths (one ray:
- * its own). */
-static void mean_segment_params(const struct estimator *e, const struct grid_rays *rays,
-                                struct prediction *p)
-{
-    double sum[ESTIMATOR_MAX_PARAMS] = {0.0};
-    for (int r = 0; r < rays->count; r++) {
-        double params[ESTIMATOR_MAX_PARAMS];
-        memcpy(params, p->params, sizeof params);
-        estimator_segment_params(e, &rays->rays[r], params);
-        for (int i = 0; i < ESTIMATOR_MAX_PARAMS; i++)
-            sum[i] += params[i];
-    }
-    for (int i = 0; i < ESTIMATOR_MAX_PARAMS; i++)
-        p->params[i] = sum[i] / rays->count;
-}
-
 /* The controls searched: --control's, or every kind; one (none) for an estimator without. */
 static int controls_of(const struct grid_search *g, const struct estimator *e,
                        enum control_kind kinds[CONTROL_KINDS])
@@ -95,8 +78,8 @@ static int controls_of(const struct grid_search *g, const struct estimator *e,
 }
 
 /* Every control and S of one estimator on one grid; returns the evaluations. */
-static int search_grid(const struct grid_search *g, struct advice *a, struct grid_rays *rays,
-                       const struct advise_medium *medium, const struct budget *b)
+static int search_grid(const struct grid_search *g, struct advice *a, struct grid_medium *grid,
+                       const struct budget *b)
 {
     const struct estimator *e = a->estimator;
     enum control_kind kinds[CONTROL_KINDS];
@@ -104,49 +87,67 @@ static int search_grid(const struct grid_search *g, struct advice *a, struct gri
     double lo, hi;
     scale_box(g, e, &lo, &hi);
     for (int k = 0; k < count; k++) {
-        struct scale_line line = {a, rays, medium, kinds[k], b, {0.0}};
-        default_params(e, medium, NULL, line.params);
+        struct scale_line line = {a, &grid->rays, &grid->medium, kinds[k], b, {0.0}};
+        default_params(e, &grid->medium, NULL, line.params);
         struct prediction best;
         double scale;
         evaluations += optimise_line(lo, hi, 1, evaluate_scale, &line, &best, &scale);
         if (!prediction_better(&best, &a->prediction))
             continue;
-        grid_rays_set(rays, kinds[k], scale);
-        mean_segment_params(e, rays, &best);
+        /* The segments set mubar and mu_c: the prediction gives the rays' mean of them. */
+        memcpy(best.params, best.ray_params, sizeof best.params);
         a->prediction = best;
         int control = estimator_param_index(e, "mu_c") >= 0 ? (int)kinds[k] : -1;
-        a->choice = (struct grid_choice){rays->cells, control, scale};
+        a->choice = (struct grid_choice){grid->rays.cells, control, scale};
         a->at_bound = scale_at_edge(g, e, scale);
     }
     return evaluations;
 }
 
-void advise_grids(const struct grid_search *g, struct advice **advice, int count,
-                  const struct budget *b)
+void advise_grids(struct grid_search *g, struct advice **advice, int count, const struct budget *b)
 {
-    int evaluations[64] = {0};
-    for (int c = 0; c < g->cell_count; c++) {
-        struct grid_rays rays;
-        volume_request_grid_rays(g->args, g->cells[c], g->plain, g->points, g->count, &rays);
-        struct estimator_context *contexts = malloc((size_t)rays.count * sizeof *contexts);
-        if (!contexts)
-            tl_runtime_error("out of memory for %d rays", rays.count);
-        for (int r = 0; r < rays.count; r++)
-            contexts[r] = (struct estimator_context){&rays.rays[r], exp(-rays.rays[r].depth)};
-        struct advise_medium medium = {rays.count, contexts};
-        for (int k = 0; k < count && k < 64; k++)
-            if (advice[k]->on_grid)
-                evaluations[k] += search_grid(g, advice[k], &rays, &medium, b);
-        free(contexts);
-        grid_rays_free(&rays);
-    }
-    for (int k = 0; k < count && k < 64; k++) {
+    for (int k = 0; k < count; k++) {
         struct advice *a = advice[k];
-        if (!a->on_grid || !g->cell_count)
+        if (!a->on_grid || !g->grid_count)
             continue;
+        int evaluations = 0;
+        for (int c = 0; c < g->grid_count; c++)
+            evaluations += search_grid(g, a, &g->grids[c], b);
         size_t used = strlen(a->source_detail);
         snprintf(a->source_detail + used, sizeof a->source_detail - used,
                  "; majorant grids %d to %d cells per axis, controls and scales: %d evaluations",
-                 g->cells[0], g->cells[g->cell_count - 1], evaluations[k]);
+                 g->grids[0].rays.cells, g->grids[g->grid_count - 1].rays.cells, evaluations);
     }
+}
+
+void grid_search_add(struct grid_search *g, const struct grid_rays *rays)
+{
+    if (g->grid_count == (int)(sizeof g->grids / sizeof g->grids[0]))
+        tl_runtime_error("more than %d majorant grids to search", g->grid_count);
+    struct grid_medium *grid = &g->grids[g->grid_count++];
+    grid->rays = *rays;
+    grid->contexts = malloc((size_t)rays->count * sizeof *grid->contexts);
+    if (!grid->contexts)
+        tl_runtime_error("out of memory for %d rays", rays->count);
+    /* A segment's majorant and control change no ray's transmittance. */
+    for (int r = 0; r < rays->count; r++)
+        grid->contexts[r] = (struct estimator_context){&rays->rays[r], exp(-rays->rays[r].depth)};
+    grid->medium = (struct advise_medium){rays->count, grid->contexts};
+}
+
+struct grid_rays *grid_search_rays(struct grid_search *g, int cells)
+{
+    for (int c = 0; c < g->grid_count; c++)
+        if (g->grids[c].rays.cells == cells)
+            return &g->grids[c].rays;
+    return NULL;
+}
+
+void grid_search_free(struct grid_search *g)
+{
+    for (int c = 0; c < g->grid_count; c++) {
+        grid_rays_free(&g->grids[c].rays);
+        free(g->grids[c].contexts);
+    }
+    g->grid_count = 0;
 }

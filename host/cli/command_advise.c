@@ -546,15 +546,14 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
     struct run_definition run = copies_run(j, p->params, copies, samples / (uint64_t)copies);
     struct estimator_context ctx = context_of(j);
     /* On a grid, the ray's segments (its parameters their depths, as predicted). */
-    struct grid_rays rays = {0};
     const struct grid_choice *choice = &j->advice.choice;
     if (j->advice.on_grid && choice->cells > 1) {
-        volume_request_grid_rays(grid.args, choice->cells, grid.plain, grid.points, 1, &rays);
-        grid_rays_set(&rays,
+        struct grid_rays *rays = grid_search_rays(&grid, choice->cells);
+        grid_rays_set(rays,
                       choice->control >= 0 ? (enum control_kind)choice->control : CONTROL_NONE,
                       choice->scale);
-        run.profile = rays.rays[0];
-        ctx.profile = &rays.rays[0];
+        run.profile = rays->rays[0];
+        ctx.profile = &rays->rays[0];
     }
     struct moments *stats = malloc((size_t)copies * sizeof *stats), m;
     if (!stats)
@@ -591,8 +590,6 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
         out->variance_se * out->variance_se +
         (j->e->unbiased ? 0.0
                         : 4.0 * n * bias * bias * sd_variance + 2.0 * sd_variance * sd_variance));
-    if (rays.count)
-        grid_rays_free(&rays);
 }
 
 /* The recommendation rendered on the image itself, every ray at the budget's samples, its
@@ -861,21 +858,31 @@ static int fix_at_one_cell(const char *param, double value)
     return used;
 }
 
+/* The grids above one cell to search: --majorant-grid's where it gives N > 1, none where
+ * it gives 1, else 2, 4, ... up to the finest. Returns how many. */
+static int grids_to_search(int fixed, int finest, int cells[24])
+{
+    int count = 0;
+    if (fixed > 1)
+        cells[count++] = fixed;
+    for (int n = 2; !fixed && n <= finest && count < 24; n *= 2)
+        cells[count++] = n;
+    return count;
+}
+
 /* On a volume: the grids to search (1, 2, 4, ... up to the finest the volume allows, or
  * --majorant-grid's), what --control and --majorant-scale fix, and which jobs are searched
- * on grids above one cell. The medium's rays: plain, each through its point of the view. */
+ * on grids above one cell; then each grid's rays, for those jobs, built once from one
+ * opening of the volume. The medium's rays: plain, each through its point of the view. */
 static void take_grid_options(const struct parsed_args *args, const struct profile *plain,
                               const double *points, int count)
 {
     const char *cells = args->value[OPT_MAJORANT_GRID], *kind = args->value[OPT_CONTROL];
     const char *scale = args->value[OPT_MAJORANT_SCALE];
-    grid = (struct grid_search){.args = args,
-                                .plain = plain,
-                                .points = points,
-                                .count = count,
-                                .control = kind ? (int)parse_control_kind(kind) : -1,
+    grid = (struct grid_search){.control = kind ? (int)parse_control_kind(kind) : -1,
                                 .scale = scale ? parse_majorant_scale(scale) : NAN};
-    int fixed = cells ? parse_majorant_grid(cells) : 0, finest = volume_request_finest_grid(args);
+    struct opened_volume *volume = volume_request_open(args);
+    int fixed = cells ? parse_majorant_grid(cells) : 0, finest = volume_request_finest_grid(volume);
     if (fixed > finest)
         tl_usage_error("--majorant-grid %d: give 1 to %d cells per axis (one voxel per cell at "
                        "most along the volume's shortest axis)",
@@ -883,8 +890,9 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
     refuse_both(args, "mubar", OPT_MAJORANT_SCALE);
     refuse_both(args, "mu_c", OPT_CONTROL);
     double control = 0.0; /* the rays' units; a --ray's transmittance scales them */
-    volume_request_global(args, grid.control >= 0 ? (enum control_kind)grid.control : CONTROL_NONE,
-                          1.0, &grid.bound, &control);
+    volume_request_global(volume,
+                          grid.control >= 0 ? (enum control_kind)grid.control : CONTROL_NONE, 1.0,
+                          &grid.bound, &control);
     grid.bound *= plain[0].scale;
     if (kind && !fix_at_one_cell("mu_c", control * plain[0].scale))
         tl_usage_error("no estimator of --estimators takes a control (mu_c), which --control "
@@ -892,16 +900,16 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
     if (scale && !fix_at_one_cell("mubar", grid.scale * grid.bound))
         tl_usage_error("no estimator of --estimators takes mubar, which --majorant-scale sets: "
                        "drop it or add one that does");
-    for (int n = 2; !fixed && n <= finest && grid.cell_count < 24; n *= 2)
-        grid.cells[grid.cell_count++] = n;
-    if (fixed > 1)
-        grid.cells[grid.cell_count++] = fixed;
+    int grid_cells[24], grid_count = grids_to_search(fixed, finest, grid_cells);
     grid_fixed = fixed > 1;
-    for (int k = 0; k < job_count; k++)
+    grid_on = grid_count > 0;
+    int on_segments = 0, searched = 0;
+    for (int k = 0; k < job_count; k++) {
         jobs[k].advice.on_grid = jobs[k].e->segments;
-    for (int k = 0; k < job_count; k++)
-        jobs[k].grids = jobs[k].advice.on_grid && grid.cell_count && !kept_off_grids(&jobs[k]);
-    grid_on = grid.cell_count > 0;
+        jobs[k].grids = jobs[k].advice.on_grid && grid_on && !kept_off_grids(&jobs[k]);
+        on_segments |= jobs[k].advice.on_grid;
+        searched |= jobs[k].grids;
+    }
     if (grid_fixed && job_names(held_by_constants)[0])
         tl_usage_error("--majorant-grid %d: on a grid the segments set mubar and mu_c, which "
                        "--mubar or --mu-c fixes for %s: drop one of them",
@@ -910,13 +918,16 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
         tl_usage_error("--majorant-grid %d: %s on majorant segments needs majorants that bound "
                        "mu: give --majorant-scale 1 or more",
                        fixed, job_names(held_by_scale));
-    int segments = 0;
-    for (int k = 0; k < job_count; k++)
-        segments |= jobs[k].e->segments;
-    if (grid_fixed && !segments)
+    if (grid_fixed && !on_segments)
         tl_usage_error("--majorant-grid %d: no estimator of --estimators runs on majorant "
                        "segments; drop it or add one that does (%s)",
                        fixed, estimator_segment_names());
+    for (int c = 0; searched && c < grid_count; c++) {
+        struct grid_rays rays;
+        volume_request_grid_rays(volume, grid_cells[c], plain, points, count, &rays);
+        grid_search_add(&grid, &rays);
+    }
+    volume_request_close(volume);
 }
 
 /* What the grid search leaves out, and a given cost model without the segments' term. */
@@ -1032,6 +1043,7 @@ int command_advise(int argc, char **argv)
         outputs_commit();
     for (int k = 0; k < job_count; k++)
         run_request_free(&jobs[k].request);
+    grid_search_free(&grid);
     image_free(&image);
     return TL_EXIT_OK;
 }

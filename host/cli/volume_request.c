@@ -285,51 +285,57 @@ void volume_request_ray_point(const struct parsed_args *args, double point[2])
         parse_ray(args->value[OPT_RAY], &point[0], &point[1]);
 }
 
-int volume_request_finest_grid(const struct parsed_args *args)
-{
+struct opened_volume {
     struct volume volume;
     struct volume_view view;
+};
+
+struct opened_volume *volume_request_open(const struct parsed_args *args)
+{
+    struct opened_volume *v = malloc(sizeof *v);
+    if (!v)
+        tl_runtime_error("out of memory for a volume");
     double u, w;
-    open_view(args, &volume, &view, &u, &w);
-    int finest = majorant_grid_finest(&volume);
-    volume_free(&volume);
-    return finest;
+    open_view(args, &v->volume, &v->view, &u, &w);
+    return v;
 }
 
-void volume_request_global(const struct parsed_args *args, enum control_kind kind, double scale,
+void volume_request_close(struct opened_volume *v)
+{
+    volume_free(&v->volume);
+    free(v);
+}
+
+int volume_request_finest_grid(const struct opened_volume *v)
+{
+    return majorant_grid_finest(&v->volume);
+}
+
+void volume_request_global(const struct opened_volume *v, enum control_kind kind, double scale,
                            double *majorant, double *control)
 {
-    struct volume volume;
-    struct volume_view view;
-    double u, w;
-    open_view(args, &volume, &view, &u, &w);
     struct majorant_grid grid;
-    majorant_grid_build(&grid, &volume, 1);
-    global_constants(&grid, &view, kind, scale, majorant, control);
+    majorant_grid_build(&grid, &v->volume, 1);
+    global_constants(&grid, &v->view, kind, scale, majorant, control);
     majorant_grid_free(&grid);
-    volume_free(&volume);
 }
 
-void volume_request_grid_rays(const struct parsed_args *args, int cells,
-                              const struct profile *plain, const double *points, int count,
-                              struct grid_rays *out)
+void volume_request_grid_rays(const struct opened_volume *v, int cells, const struct profile *plain,
+                              const double *points, int count, struct grid_rays *out)
 {
-    struct volume volume;
-    struct volume_view view;
-    double u, w;
-    open_view(args, &volume, &view, &u, &w);
     struct majorant_grid grid;
-    majorant_grid_build(&grid, &volume, cells);
-    *out = (struct grid_rays){count, cells, view.hi[view.axis] - view.lo[view.axis], NULL, NULL};
+    majorant_grid_build(&grid, &v->volume, cells);
+    const struct volume_view *view = &v->view;
+    *out =
+        (struct grid_rays){count, cells, view->hi[view->axis] - view->lo[view->axis], NULL, NULL};
     out->rays = allocate_rays(count, 1);
     out->cells_of = calloc((size_t)count, sizeof *out->cells_of);
     if (!out->cells_of)
         tl_runtime_error("out of memory for %d rays' segments", count);
     for (int i = 0; i < count; i++)
-        segment_ray(&volume, &view, &grid, &plain[i], points[2 * i], points[2 * i + 1],
+        segment_ray(&v->volume, view, &grid, &plain[i], points[2 * i], points[2 * i + 1],
                     &out->rays[i], &out->cells_of[i]);
     majorant_grid_free(&grid);
-    volume_free(&volume);
 }
 
 void grid_rays_set(struct grid_rays *g, enum control_kind kind, double scale)

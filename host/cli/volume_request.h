@@ -37,17 +37,24 @@ enum control_kind parse_control_kind(const char *text);
 int parse_majorant_grid(const char *text);
 double parse_majorant_scale(const char *text);
 
-/* The finest majorant grid the options' volume allows (one voxel per cell along its
- * shortest axis). */
-int volume_request_finest_grid(const struct parsed_args *args);
+/* The options' volume and view, opened once for several questions of them (advise's
+ * majorant grids: the finest, the global constants and every grid's rays); close with
+ * volume_request_close. */
+struct opened_volume;
+struct opened_volume *volume_request_open(const struct parsed_args *args);
+void volume_request_close(struct opened_volume *v);
 
-/* One global majorant of the options' view (--majorant-grid 1): `scale` times the volume's
- * largest value, and the volume's control of that kind, in the rays' units (the values
- * times the ray's length), as an image run sets its mubar and mu_c. */
-void volume_request_global(const struct parsed_args *args, enum control_kind kind, double scale,
+/* The finest majorant grid the volume allows (one voxel per cell along its shortest
+ * axis). */
+int volume_request_finest_grid(const struct opened_volume *v);
+
+/* One global majorant of the view (--majorant-grid 1): `scale` times the volume's largest
+ * value, and the volume's control of that kind, in the rays' units (the values times the
+ * ray's length), as an image run sets its mubar and mu_c. */
+void volume_request_global(const struct opened_volume *v, enum control_kind kind, double scale,
                            double *majorant, double *control);
 
-/* Rays of the options' view through a majorant grid of `cells` per axis: plain[i], the
+/* Rays of the view through a majorant grid of `cells` per axis: plain[i], the
  * profile of the view's ray through (points[2i], points[2i + 1]), with its segments through
  * the cells, and each segment's cell bound, minorant and mean kept, so that grid_rays_set
  * gives them any control and majorant scale without building them again. */
@@ -57,9 +64,8 @@ struct grid_rays {
     struct profile *rays; /* with segments */
     double **cells_of;    /* per ray, 3 per segment: the cell's max, min and mean */
 };
-void volume_request_grid_rays(const struct parsed_args *args, int cells,
-                              const struct profile *plain, const double *points, int count,
-                              struct grid_rays *out);
+void volume_request_grid_rays(const struct opened_volume *v, int cells, const struct profile *plain,
+                              const double *points, int count, struct grid_rays *out);
 /* Every segment's majorant `scale` times its cell's bound, its control of that kind, as an
  * image run sets them (--majorant-scale, --control). */
 void grid_rays_set(struct grid_rays *g, enum control_kind kind, double scale);

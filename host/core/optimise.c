@@ -89,6 +89,8 @@ void predict(const struct estimator *e, unsigned sampling, const struct advise_m
         double ray_params[ESTIMATOR_MAX_PARAMS];
         memcpy(ray_params, params, sizeof ray_params);
         estimator_segment_params(e, m->rays[r].profile, ray_params);
+        for (int i = 0; i < ESTIMATOR_MAX_PARAMS; i++)
+            out->ray_params[i] += ray_params[i];
         reference_of(e, sampling, &m->rays[r], ray_params, &ref);
         out->segment_steps += estimator_segment_steps(e, &m->rays[r], ray_params, sampling);
         double bias = e->unbiased ? 0.0 : ref.mean - m->rays[r].transmittance;
@@ -102,6 +104,8 @@ void predict(const struct estimator *e, unsigned sampling, const struct advise_m
         if (m->ray_count == 1)
             out->log_kurtosis = ref.log_kurtosis;
     }
+    for (int i = 0; i < ESTIMATOR_MAX_PARAMS; i++)
+        out->ray_params[i] /= m->ray_count;
     out->seconds_per_sample =
         cost_model_seconds(cost, m->ray_count, out->lookups, out->segment_steps);
     out->samples = budget_samples(b, out->seconds_per_sample);

@@ -34,6 +34,9 @@ struct advise_medium {
 /* A configuration's predicted figures (NaN where there is no closed form). */
 struct prediction {
     double params[ESTIMATOR_MAX_PARAMS];
+    /* The rays' mean of the parameters each runs with: on majorant segments, mubar and mu_c
+     * its segments' optical depths (estimator_segment_params); elsewhere params. */
+    double ray_params[ESTIMATOR_MAX_PARAMS];
     double mean, variance, bias; /* per sample, summed over the rays */
     double lookups;              /* expected lookups per sample */
     double segment_steps;        /* expected iterations of the segment walk per sample */
