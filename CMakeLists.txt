@@ -181,6 +181,7 @@ target_link_libraries(tracklab_volume PUBLIC tracklab_core PRIVATE ${OPENVDB_LIB
 add_library(tracklab_cli STATIC
   host/cli/arguments.c
   host/cli/command_advise.c
+  host/cli/advise_calibrate.c
   host/cli/advise_grid.c
   host/cli/advise_output.c
   host/cli/cost_cache.c

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # tracklab advise: bad input (exit 2, one line, nothing written), the budget refusals with
 # the smallest budget that works, the outputs (table, JSON with the estimators' parameter
-# names, CSV), the cost-model cache (and its lines of an older build), a known optimum (RRT
-# at fixed mubar: mu_c = the mean of mu), and --verify: measured against predicted within
-# the statistical errors.
+# names, CSV), the cost-model cache (a line per medium kind, profile and volume; the lines of
+# older builds), a volume's calibration (its --verify's seconds nearer its model than a
+# profile's), a known optimum (RRT at fixed mubar: mu_c = the mean of mu), and --verify:
+# measured against predicted within the statistical errors.
 . "$(dirname "$0")/lib.sh"
 PYTHON=${1:-python3}
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -71,33 +72,92 @@ for e, r in zip(est, rows):
     assert e["estimator"] in table
 EOF
 
-# The cache: calibrated once per device and estimator, then taken from the cache;
-# --recalibrate measures again.
+# The cache: calibrated once per device, estimator and medium kind, then taken from the
+# cache; --recalibrate measures again.
+cache=cache/tracklab/cost-models.tsv
+# The profile lines: estimator and terms, the numbers as awk prints them.
+profile_terms() {
+    awk -F'\t' '$3 == "profile" { print $2, $4 + 0, $5 + 0, ($6 == "-" ? $6 : $6 + 0) }' "$cache"
+}
 "$TRACKLAB" advise --profile bump --estimators rrt >/dev/null 2>first.txt
 "$TRACKLAB" advise --profile bump --estimators rrt >/dev/null 2>second.txt
 "$TRACKLAB" advise --profile bump --estimators rrt --recalibrate >/dev/null 2>third.txt
-if grep -q "calibrating the cost model of rrt" first.txt && grep -q "(calibrated)" first.txt &&
-    grep -q "(cache)" second.txt && ! grep -q calibrating second.txt &&
-    grep -q "calibrating" third.txt && [ "$(grep -c "	rrt	" cache/tracklab/cost-models.tsv)" = 1 ]
+if grep -q "calibrating the cost model of rrt for a profile" first.txt &&
+    grep -q "(profile model, calibrated on bump at T = 0.05: a 64x64 plane" first.txt &&
+    grep -q "(profile model, cache)" second.txt && ! grep -q calibrating second.txt &&
+    grep -q "calibrating" third.txt && [ "$(grep -c "	rrt	" "$cache")" = 1 ]
 then pass; else fail "cost cache: $(cat first.txt second.txt third.txt)"; fi
-# rrt runs on majorant segments, which a profile's advice does not walk: its model is kept
-# without the walk's term ("-"). A volume's advice, which charges the walk, measures that
-# term alone and keeps it; so it does for a line of an older build (four fields).
-cache=cache/tracklab/cost-models.tsv
-if awk -F'\t' '$2 == "rrt" { found = NF == 5 && $5 == "-" } END { exit !found }' "$cache"
-then pass; else fail "a profile's calibration measured a segment term: $(cat "$cache")"; fi
-awk -F'\t' -v OFS='\t' '$2 == "rrt" { NF = 4 } { print }' "$cache" >old.tsv && mv old.tsv "$cache"
-before=$(awk -F'\t' '$2 == "rrt" { print $3, $4 }' "$cache")
-"$TRACKLAB" advise --profile bump --estimators rrt >/dev/null 2>old_profile.txt
+# rrt runs on majorant segments, which a profile's advice does not walk: its line is a
+# profile's, without the walk's term ("-").
+if awk -F'\t' '$2 == "rrt" { found = NF == 6 && $3 == "profile" && $6 == "-" }
+    END { exit !found }' "$cache"
+then pass; else fail "a profile's cost model line: $(cat "$cache")"; fi
+profile_model=$(awk -F'\t' '$2 == "rrt" { print $4, $5 }' "$cache")
+
+# A volume's advice calibrates c0, c1 and c2 on a volume's image (c0 and c1 at two mubar,
+# c2 on a grid) and keeps them as its own line beside the profile's, which it leaves alone.
+# Its --verify run (on one global majorant, so that the walk's c2 does not dilute c0 and
+# c1) measures seconds per sample nearer (as a ratio) to this model's than to the profile's
+# c0 and c1, which underprice a volume's samples and lookups some 3 times here.
+"$TRACKLAB" advise --volume cloud --density-scale 4 --size 4x4 --estimators rrt --budget 65536 \
+    --majorant-grid 1 --verify --json volume.json >/dev/null 2>volume.txt
+if grep -q "calibrating the cost model of rrt for a volume" volume.txt &&
+    grep -qF "(volume model, calibrated on cloud view +z, 16x16 rays at density scale 4: mubar " \
+        volume.txt && grep -qF "ns per segment step (volume model" volume.txt &&
+    grep -qF ", and on 32^3 cells)" volume.txt &&
+    [ "$(awk -F'\t' '$2 == "rrt" && $3 == "profile" { print $4, $5 }' "$cache")" = \
+        "$profile_model" ] &&
+    "$PYTHON" - volume.json "$cache" <<'EOF'
+import json, math, re, sys
+d = json.load(open(sys.argv[1]))
+e = d["estimators"][0]
+lines = [l.rstrip("\n").split("\t") for l in open(sys.argv[2]) if not l.startswith("#")]
+model = {l[2]: l[3:] for l in lines if l[1] == "rrt"}
+assert len(model["volume"]) == 3 and model["volume"][2] != "-", model
+c = e["cost_model"]
+assert (c["medium"], c["source"]) == ("volume", "calibrated"), c
+assert [c["seconds_per_sample"], c["seconds_per_lookup"], c["seconds_per_segment_step"]] == [
+    float(x) for x in model["volume"]], (c, model)
+rays = int(re.search(r"\((\d+) rays meet density", d["profile"]).group(1))
+def seconds(terms):
+    c0, c1 = (float(x) for x in terms[:2])
+    return c0 * rays + c1 * e["lookups"] + c["seconds_per_segment_step"] * e["segment_steps"]
+measured = e["verify"]["seconds_per_sample"]
+assert abs(seconds(model["volume"]) / e["seconds_per_sample"] - 1) < 1e-9, e
+volume, profile = (abs(math.log(measured / seconds(model[k]))) for k in ("volume", "profile"))
+assert volume < profile, (measured, seconds(model["volume"]), seconds(model["profile"]))
+EOF
+then pass; else fail "a volume's calibration: $(cat volume.txt "$cache")"; fi
+# A second volume's advice, here a ray's, takes the volume's line; a profile's its own.
+"$TRACKLAB" advise --volume cloud --density-scale 4 --ray 0.5,0.5 --estimators rrt >/dev/null \
+    2>ray.txt
+"$TRACKLAB" advise --profile bump --estimators rrt >/dev/null 2>profile.txt
+if grep -q "(volume model, cache)" ray.txt && grep -q "(profile model, cache)" profile.txt &&
+    ! grep -q calibrating ray.txt profile.txt && [ "$(grep -c "	rrt	" "$cache")" = 2 ]
+then pass; else fail "the volume's and the profile's lines: $(cat ray.txt profile.txt "$cache")"; fi
+
+# Lines of older builds (four fields, and five with the walk's term) read as a profile's,
+# beside the volume's line.
+device=$(awk -F'\t' '$2 == "rrt" { print $1; exit }' "$cache")
+awk -F'\t' '$3 == "volume"' "$cache" >new.tsv
+printf '%s\trrt\t1e-08\t2e-09\n%s\tdelta\t3e-08\t4e-09\t5e-10\n' "$device" "$device" >>new.tsv
+mv new.tsv "$cache"
+volume_line=$(grep "	rrt	volume	" "$cache")
+"$TRACKLAB" advise --profile bump --estimators rrt,delta >/dev/null 2>old.txt
 "$TRACKLAB" advise --volume cloud --density-scale 4 --size 2x2 --estimators rrt >/dev/null \
     2>old_volume.txt
-if grep -q "ns per lookup (cache)" old_profile.txt && ! grep -q calibrating old_profile.txt &&
-    grep -q "cost model of rrt has no per-segment term: measuring it" old_volume.txt &&
-    ! grep -q "calibrating the cost model" old_volume.txt &&
-    grep -q "ns per segment step (calibrated)" old_volume.txt &&
-    [ "$(awk -F'\t' '$2 == "rrt" { print $3, $4 }' "$cache")" = "$before" ] &&
-    awk -F'\t' '$2 == "rrt" { found = NF == 5 && $5 != "-" && $5 + 0 >= 0 } END { exit !found }' "$cache"
-then pass; else fail "an older cache line: $(cat old_profile.txt old_volume.txt "$cache")"; fi
+if grep -q "rrt: 10 ns per sample + 2 ns per lookup (profile model, cache)" old.txt &&
+    grep -q "delta: 30 ns per sample + 4 ns per lookup + 0.5 ns per segment step (profile model" \
+        old.txt &&
+    ! grep -q calibrating old.txt old_volume.txt && grep -q "(volume model, cache)" old_volume.txt
+then pass; else fail "older cache lines: $(cat old.txt old_volume.txt "$cache")"; fi
+# --recalibrate renews the line of the medium in use only; the store writes every line with
+# its medium kind.
+"$TRACKLAB" advise --profile bump --estimators rrt --recalibrate >/dev/null 2>/dev/null
+if [ "$(grep "	rrt	volume	" "$cache")" = "$volume_line" ] &&
+    ! profile_terms | grep -q "^rrt 1e-08 " && profile_terms | grep -qx "delta 3e-08 4e-09 5e-10" &&
+    [ -z "$(awk -F'\t' '!/^#/ && NF != 6' "$cache")" ]
+then pass; else fail "--recalibrate of a profile's model: $(cat "$cache")"; fi
 
 # RRT at fixed mubar: the best control is the mean of mu, ln 20 on the segment at T = 5%.
 "$TRACKLAB" advise --profile spike --transmittance 0.05 --estimators rrt --mubar 40 \

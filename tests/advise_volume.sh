@@ -5,10 +5,12 @@
 # efficient as any fixed choice, of parameters or of majorant grid and control, and a ray's
 # advice on one global majorant is the advice for the same ray exported as a CSV profile.
 # The segment walk's cost decides the grid: at 1 ns a step RRT takes a grid with a control,
-# at 0.1 ms one global majorant.
+# at 0.1 ms one global majorant. --cost-model overrides the cache: nothing is calibrated or
+# kept (tests/advise.sh tests the calibration on volumes).
 #   advise_volume.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
 cd "$WORK" || exit 1
+export XDG_CACHE_HOME="$WORK/cache" # never the user's cost models
 model=(--cost-model 10,2 --estimators rrt,delta)
 
 if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 "${model[@]}" --json image.json &&
@@ -110,6 +112,7 @@ if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-mode
 rrt = [e for e in json.load(open(sys.argv[1]))["estimators"] if e["estimator"] == "rrt"][0]
 delta = json.load(open(sys.argv[2]))["estimators"][0]
 assert rrt["parameters"]["majorant_grid"] > 1 and rrt["verify"]["statistical"], rrt
+assert rrt["cost_model"]["source"] == "--cost-model" and "medium" not in rrt["cost_model"], rrt
 assert delta["parameters"]["majorant_grid"] == 8, delta
 assert delta["parameters"]["majorant_scale"] == 1, delta' image_verify.json delta_verify.json
 then
@@ -147,4 +150,6 @@ expect_status 2 "--majorant-grid is an option of a volume's medium" -- \
     advise --profile bump --cost-model 10,2,1 --majorant-grid 4
 expect_status 2 "none of the estimators has closed forms for an image" -- \
     advise --volume cloud --size 4x4 --cost-model 10,2 --estimators unbiased-ray-marching
+# Every run above gave --cost-model: none calibrated or kept a model.
+if [ ! -e "$XDG_CACHE_HOME" ]; then pass; else fail "--cost-model runs kept: $(ls -R cache)"; fi
 finish

@@ -41,6 +41,7 @@ struct advice {
     char source_detail[160];
     struct cost_model cost;
     const char *cost_source; /* "cache", "calibrated", "--cost-model" */
+    const char *cost_medium; /* what it was calibrated on: "profile", "volume"; NULL: given */
     int at_bound;            /* the best lies on the search's edge */
     int exact;               /* no error up to rounding (core/optimise.h) */
     double relative;         /* efficiency / the best one's */

@@ -173,6 +173,8 @@ void advise_write_json(const char *path, const struct advise_report *r)
         json_real(&json, "seconds_per_lookup", a->cost.per_lookup);
         json_real(&json, "seconds_per_segment_step", a->cost.per_segment);
         json_string(&json, "source", a->cost_source);
+        if (a->cost_medium)
+            json_string(&json, "medium", a->cost_medium);
         json_close(&json);
         if (a->verified) {
             const struct verification *v = &a->check;

@@ -1,10 +1,11 @@
 /* tracklab advise: for a medium, every estimator's best parameters by predicted efficiency
  * (core/optimise.h, or a pilot run where there is no closed-form variance), with the
- * device's cost model (cli/cost_fit.h, cached by cli/cost_cache.h), ranked; --verify
+ * device's cost model (cli/advise_calibrate.h, cached by cli/cost_cache.h), ranked; --verify
  * renders each recommendation at the budget and compares. The medium is a profile, one ray
  * of a volume (--volume --ray, a profile too), or the image of a volume's view (--volume
  * without --ray): its rays' errors and costs add up. */
 #include "cli/advise.h"
+#include "cli/advise_calibrate.h"
 #include "cli/commands.h"
 #include "cli/cost_cache.h"
 #include "cli/cost_fit.h"
@@ -24,7 +25,6 @@
 
 enum {
     MIN_SAMPLES = 1024, /* one chunk: the least a variance at the budget is measured from */
-    CALIBRATION_REPEAT = 3,
     VERIFY_REPEAT = 3,
     VERIFY_COPIES = 64,
     PILOT_SAMPLES = 4096,
@@ -200,107 +200,6 @@ static struct run_definition copies_run(const struct job *j, const double *param
     return run;
 }
 
-/* bench's cost model on bench's workload (bump, T = 0.05) on a smaller plane: at most 64x64
- * of the default axes, 2^22 samples in all. */
-static struct cost_model calibrate(const struct job *j, const struct cl_target *target)
-{
-    const struct estimator *e = j->e;
-    struct parsed_args a = j->args;
-    a.value[OPT_PROFILE] = "bump";
-    a.value[OPT_VOLUME] = a.value[OPT_VIEW] = a.value[OPT_RAY] = a.value[OPT_DENSITY_SCALE] = NULL;
-    a.value[OPT_TRANSMITTANCE] = "0.05";
-    const struct estimator_param *x = &e->params[e->x_param];
-    int width = x->integer ? (int)fmin(x->default_hi - x->default_lo + 1, 64) : 64;
-    int height = e->y_param >= 0 ? 64 : 1;
-    char size[32], samples[32];
-    snprintf(size, sizeof size, "%dx%d", width, height);
-    snprintf(samples, sizeof samples, "%d", (1 << 22) / (width * height));
-    a.value[OPT_SIZE] = size;
-    a.value[OPT_SAMPLES] = samples;
-    static struct run_request calibration;
-    struct run_defaults defaults = {e->name, "bump", 0.05, 1024, 0, 0};
-    run_request_build(&calibration, &a, &defaults);
-    struct plane_timing full =
-        time_plane(&calibration.run, target, &calibration.variant, CALIBRATION_REPEAT, NULL);
-    struct run_definition half_run = half_x_plane(&calibration.run);
-    struct plane_timing half =
-        time_plane(&half_run, target, &calibration.variant, CALIBRATION_REPEAT, NULL);
-    run_request_free(&calibration);
-    struct cost_model c = cost_model_fit(&full, &half);
-    if (!(c.per_sample >= 0.0) || !(c.per_lookup > 0.0)) {
-        /* Timing noise swamped the difference of the two planes: all in the lookups. */
-        fprintf(stderr,
-                "tracklab: warning: %s's cost fit was not positive (%.3g ns per sample, %.3g "
-                "per lookup); taking %.3g ns per lookup and nothing per sample (advise "
-                "--recalibrate measures it again)\n",
-                j->e->name, 1e9 * c.per_sample, 1e9 * c.per_lookup,
-                1e9 * full.seconds / full.lookups);
-        c = (struct cost_model){0.0, full.seconds / full.lookups, NAN};
-    }
-    return c;
-}
-
-/* An image of a built-in volume (the same voxels on every machine): the cloud at density
- * scale 4, 16x16 rays, 2^22 samples or so, on a majorant grid of `cells` (the mean control
- * where the estimator takes one). Its kernel seconds, lookups, and the segment steps its
- * closed forms expect (core/segments.h), of the rays that run. */
-struct image_timing {
-    double seconds, lookups, steps;
-};
-
-static struct image_timing time_calibration_image(const struct job *j, const char *cells,
-                                                  const struct cl_target *target)
-{
-    const struct estimator *e = j->e;
-    struct parsed_args a = j->args;
-    a.value[OPT_PROFILE] = a.value[OPT_RAY] = a.value[OPT_TRANSMITTANCE] = NULL;
-    a.value[OPT_VOLUME] = "cloud";
-    a.value[OPT_VIEW] = "+z";
-    a.value[OPT_DENSITY_SCALE] = "4";
-    a.value[OPT_SIZE] = "16x16";
-    a.value[OPT_MAJORANT_GRID] = cells;
-    a.value[OPT_CONTROL] = estimator_param_index(e, "mu_c") >= 0 ? "mean" : NULL;
-    a.value[OPT_SAMPLES] = "16384";
-    struct run_defaults defaults = {e->name, NULL, 0.0, 16384, 0, 0};
-    struct image_measurement m;
-    image_measure(&m, &a, &defaults, target, CALIBRATION_REPEAT);
-    double n = (double)m.request.run.samples;
-    struct image_timing t = {m.timing.seconds, m.timing.lookups, 0.0};
-    for (int i = 0; i < m.setup.count; i++) {
-        const struct config_setup *c = &m.setup.configs[i];
-        if (!c->empty) /* empty rays are not run */
-            t.steps +=
-                n * estimator_segment_steps(e, &c->context, c->params, m.request.run.sampling);
-    }
-    image_measurement_free(&m);
-    return t;
-}
-
-/* The per-segment term, for an estimator that runs on segments: the calibration image on a
- * grid of 32^3 cells, whose walk crosses some 32 segments per sample and looks up mu less
- * than once, against the same image on one cell. Their difference in time beyond c1 x
- * their difference in lookups, over the segment steps, is the walk's: the image's own
- * per-sample cost (measured here at 4 times bump's: many rays, tables of knots) cancels,
- * where a remainder after bump's c0 would put it on the segments. */
-static double calibrate_segments(const struct job *j, const struct cost_model *c,
-                                 const struct cl_target *target)
-{
-    struct image_timing one = time_calibration_image(j, "1", target);
-    struct image_timing fine = time_calibration_image(j, "32", target);
-    double per_segment =
-        (fine.seconds - one.seconds - c->per_lookup * (fine.lookups - one.lookups)) / fine.steps;
-    if (!(per_segment > 0.0) || !isfinite(per_segment)) {
-        /* Timing noise swamped the walk's time. */
-        fprintf(stderr,
-                "tracklab: warning: %s's segment walk measured no time beyond its lookups "
-                "(%.3g ns per segment step); taking nothing per segment step (advise "
-                "--recalibrate measures it again)\n",
-                j->e->name, 1e9 * per_segment);
-        per_segment = 0.0;
-    }
-    return per_segment;
-}
-
 /* The model printed: "48.3 ns per sample + 2.29 ns per lookup + 1.06 ns per segment step". */
 static const char *cost_text(const struct cost_model *c)
 {
@@ -313,11 +212,13 @@ static const char *cost_text(const struct cost_model *c)
     return text;
 }
 
-/* segments: the advice walks segments (an estimator on them, a volume's medium), so the
- * model needs its per-segment term. A model without it (calibrated for a profile, or an
- * older build's cache line) keeps its other terms and gets that one measured and kept. */
+/* The job's model: --cost-model's, the cache's for the medium kind, or calibrated on that
+ * kind and kept. segments: the advice walks segments (an estimator on them, a volume's
+ * medium), so the model needs its per-segment term, which a volume's calibration measures;
+ * a cached volume model without it is calibrated again. */
 static void choose_cost_model(struct job *j, const struct cost_model *given,
-                              const struct cl_target *target, int recalibrate, int segments)
+                              const struct cl_target *target, enum cost_medium medium,
+                              int recalibrate, int segments)
 {
     struct advice *a = &j->advice;
     if (given) {
@@ -327,28 +228,23 @@ static void choose_cost_model(struct job *j, const struct cost_model *given,
             a->cost.per_segment = 0.0; /* the caller said so once */
         return;
     }
-    const char *key = cost_cache_device_key(target);
-    int cached = !recalibrate && cost_cache_find(key, j->e->name, &a->cost);
+    const char *key = cost_cache_device_key(target), *kind = cost_medium_name(medium);
+    int cached = !recalibrate && cost_cache_find(key, j->e->name, medium, &a->cost) &&
+                 !(segments && isnan(a->cost.per_segment));
+    struct calibration calibration = {.timed = ""};
     if (!cached) {
         if (!quiet)
-            fprintf(stderr, "tracklab: calibrating the cost model of %s on %s\n", j->e->name,
-                    target->name);
-        a->cost = calibrate(j, target);
+            fprintf(stderr, "tracklab: calibrating the cost model of %s for a %s on %s\n",
+                    j->e->name, kind, target->name);
+        advise_calibrate(&j->args, j->e, medium, target, &calibration);
+        a->cost = calibration.model;
+        cost_cache_store(key, j->e->name, medium, &a->cost);
     }
-    int walk = segments && isnan(a->cost.per_segment);
-    if (walk) {
-        if (cached && !quiet)
-            fprintf(stderr,
-                    "tracklab: the cached cost model of %s has no per-segment term: measuring "
-                    "it\n",
-                    j->e->name);
-        a->cost.per_segment = calibrate_segments(j, &a->cost, target);
-    }
-    a->cost_source = cached && !walk ? "cache" : "calibrated";
-    if (!cached || walk)
-        cost_cache_store(key, j->e->name, &a->cost);
+    a->cost_source = cached ? "cache" : "calibrated";
+    a->cost_medium = kind;
     if (!quiet)
-        fprintf(stderr, "tracklab: %s: %s (%s)\n", j->e->name, cost_text(&a->cost), a->cost_source);
+        fprintf(stderr, "tracklab: %s: %s (%s model, %s%s%s)\n", j->e->name, cost_text(&a->cost),
+                kind, a->cost_source, cached ? "" : " on ", calibration.timed);
 }
 
 static int is_at_bound(const struct job *j, const struct advise_medium *m)
@@ -1005,7 +901,8 @@ int command_advise(int argc, char **argv)
         cl_choose_device(jobs[0].request.device_spec, &target);
     for (int k = 0; k < job_count; k++)
         choose_cost_model(&jobs[k], has_given ? &given : NULL, &target,
-                          args.value[OPT_RECALIBRATE] != NULL, jobs[k].grids);
+                          volume ? COST_VOLUME : COST_PROFILE, args.value[OPT_RECALIBRATE] != NULL,
+                          jobs[k].grids);
     advise_all(&medium, &budget, &target);
 
     qsort(jobs, (size_t)job_count, sizeof jobs[0], compare_advice);

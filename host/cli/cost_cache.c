@@ -9,11 +9,13 @@
 #include <string.h>
 #include <sys/stat.h>
 
-enum { MAX_ENTRIES = 512, KEY_SIZE = 800, NAME_SIZE = 64 };
+enum { MAX_ENTRIES = 512, KEY_SIZE = 800, NAME_SIZE = 64, MAX_FIELDS = 7 };
 static const char UNMEASURED[] = "-"; /* a term not measured (an estimator off segments) */
+static const char *const MEDIUM_NAMES[] = {"profile", "volume"};
 
 struct entry {
     char device[KEY_SIZE], estimator[NAME_SIZE];
+    enum cost_medium medium;
     struct cost_model model;
 };
 
@@ -47,6 +49,71 @@ const char *cost_cache_device_key(const struct cl_target *target)
     return key;
 }
 
+const char *cost_medium_name(enum cost_medium medium)
+{
+    return MEDIUM_NAMES[medium];
+}
+
+/* The medium kind a field names, or -1. */
+static int medium_of(const char *field)
+{
+    for (int m = 0; m < (int)(sizeof MEDIUM_NAMES / sizeof MEDIUM_NAMES[0]); m++)
+        if (strcmp(field, MEDIUM_NAMES[m]) == 0)
+            return m;
+    return -1;
+}
+
+/* The line's tab-separated fields, its newline cut; returns how many (MAX_FIELDS: too
+ * many). */
+static int split_fields(char *line, char *fields[MAX_FIELDS])
+{
+    line[strcspn(line, "\n")] = '\0';
+    int count = 0;
+    for (char *at = line; count < MAX_FIELDS; count++) {
+        fields[count] = at;
+        at = strchr(at, '\t');
+        if (!at)
+            return count + 1;
+        *at++ = '\0';
+    }
+    return count;
+}
+
+/* A whole field as a number; "-" (only where unmeasured_ok) is NaN. 0 where it is neither. */
+static int parse_term(const char *field, int unmeasured_ok, double *out)
+{
+    if (unmeasured_ok && strcmp(field, UNMEASURED) == 0) {
+        *out = NAN;
+        return 1;
+    }
+    char *end;
+    *out = strtod(field, &end);
+    return field[0] && !*end;
+}
+
+/* One line into *e: device, estimator, [medium,] per sample, per lookup[, per segment]; a
+ * line without the medium kind is an older build's, a profile's (four or five fields). */
+static int parse_entry(char *line, struct entry *e)
+{
+    char *field[MAX_FIELDS];
+    int count = split_fields(line, field);
+    if (count < 4 || strlen(field[0]) >= KEY_SIZE || strlen(field[1]) >= NAME_SIZE)
+        return 0;
+    int medium = medium_of(field[2]), first = medium >= 0 ? 3 : 2, terms = count - first;
+    struct cost_model *m = &e->model;
+    m->per_segment = NAN;
+    if (terms < 2 || terms > 3 || !parse_term(field[first], 0, &m->per_sample) ||
+        !parse_term(field[first + 1], 0, &m->per_lookup) ||
+        (terms == 3 && !parse_term(field[first + 2], 1, &m->per_segment)))
+        return 0;
+    if (!(m->per_sample >= 0.0) || !(m->per_lookup > 0.0) || m->per_segment < 0.0)
+        return 0;
+    strcpy(e->device, field[0]);
+    strcpy(e->estimator, field[1]);
+    e->medium = medium >= 0 ? (enum cost_medium)medium : COST_PROFILE;
+    return 1;
+}
+
 static void read_cache(void)
 {
     if (entry_count >= 0)
@@ -57,42 +124,32 @@ static void read_cache(void)
     if (!f)
         return;
     char line[KEY_SIZE + 256];
-    while (entry_count < MAX_ENTRIES && fgets(line, sizeof line, f)) {
-        if (line[0] == '#')
-            continue;
-        struct entry *e = &entries[entry_count];
-        char *device = strtok(line, "\t"), *estimator = strtok(NULL, "\t"),
-             *per_sample = strtok(NULL, "\t\n"), *per_lookup = strtok(NULL, "\t\n"),
-             *per_segment = strtok(NULL, "\t\n");
-        if (!per_lookup || strlen(device) >= KEY_SIZE || strlen(estimator) >= NAME_SIZE)
-            continue;
-        char *end1, *end2, *end3 = "";
-        e->model.per_sample = strtod(per_sample, &end1);
-        e->model.per_lookup = strtod(per_lookup, &end2);
-        /* A line of four fields (an older build's) or "-" has no per-segment term. */
-        e->model.per_segment = NAN;
-        if (per_segment && strcmp(per_segment, UNMEASURED) != 0)
-            e->model.per_segment = strtod(per_segment, &end3);
-        if (*end1 || *end2 || *end3 || !(e->model.per_sample >= 0.0) ||
-            !(e->model.per_lookup > 0.0) || e->model.per_segment < 0.0)
-            continue;
-        strcpy(e->device, device);
-        strcpy(e->estimator, estimator);
-        entry_count++;
-    }
+    while (entry_count < MAX_ENTRIES && fgets(line, sizeof line, f))
+        if (line[0] != '#' && parse_entry(line, &entries[entry_count]))
+            entry_count++;
     fclose(f);
 }
 
-int cost_cache_find(const char *device_key, const char *estimator, struct cost_model *out)
+/* The entry of that key, or entry_count where there is none. */
+static int entry_index(const char *device_key, const char *estimator, enum cost_medium medium)
+{
+    int i = 0;
+    while (i < entry_count &&
+           (strcmp(entries[i].device, device_key) != 0 ||
+            strcmp(entries[i].estimator, estimator) != 0 || entries[i].medium != medium))
+        i++;
+    return i;
+}
+
+int cost_cache_find(const char *device_key, const char *estimator, enum cost_medium medium,
+                    struct cost_model *out)
 {
     read_cache();
-    for (int i = 0; i < entry_count; i++)
-        if (strcmp(entries[i].device, device_key) == 0 &&
-            strcmp(entries[i].estimator, estimator) == 0) {
-            *out = entries[i].model;
-            return 1;
-        }
-    return 0;
+    int i = entry_index(device_key, estimator, medium);
+    if (i == entry_count)
+        return 0;
+    *out = entries[i].model;
+    return 1;
 }
 
 static int write_entries(const char *temp, void *data)
@@ -102,14 +159,15 @@ static int write_entries(const char *temp, void *data)
     if (!f)
         return -1;
     fputs("# tracklab cost models (advise --recalibrate renews them): device\testimator\t"
-          "seconds per sample\tseconds per lookup\tseconds per segment step\n",
+          "medium\tseconds per sample\tseconds per lookup\tseconds per segment step\n",
           f);
     for (int i = 0; i < entry_count; i++) {
         const struct cost_model *m = &entries[i].model;
         char segment[32];
         snprintf(segment, sizeof segment, "%.17g", m->per_segment);
-        fprintf(f, "%s\t%s\t%.17g\t%.17g\t%s\n", entries[i].device, entries[i].estimator,
-                m->per_sample, m->per_lookup, isnan(m->per_segment) ? UNMEASURED : segment);
+        fprintf(f, "%s\t%s\t%s\t%.17g\t%.17g\t%s\n", entries[i].device, entries[i].estimator,
+                cost_medium_name(entries[i].medium), m->per_sample, m->per_lookup,
+                isnan(m->per_segment) ? UNMEASURED : segment);
     }
     return fclose(f) == 0 ? 0 : -1;
 }
@@ -129,19 +187,18 @@ static int make_directory(char *dir)
     return mkdir(dir, 0777) != 0 && errno != EEXIST ? -1 : 0;
 }
 
-int cost_cache_store(const char *device_key, const char *estimator, const struct cost_model *model)
+int cost_cache_store(const char *device_key, const char *estimator, enum cost_medium medium,
+                     const struct cost_model *model)
 {
     read_cache();
-    int i = 0;
-    while (i < entry_count && (strcmp(entries[i].device, device_key) != 0 ||
-                               strcmp(entries[i].estimator, estimator) != 0))
-        i++;
+    int i = entry_index(device_key, estimator, medium);
     if (i == MAX_ENTRIES || strlen(device_key) >= KEY_SIZE || strlen(estimator) >= NAME_SIZE)
         return -1;
     if (i == entry_count)
         entry_count++;
     snprintf(entries[i].device, KEY_SIZE, "%s", device_key);
     snprintf(entries[i].estimator, NAME_SIZE, "%s", estimator);
+    entries[i].medium = medium;
     entries[i].model = *model;
     const char *path = cost_cache_path();
     if (!path || make_directory(directory_text) != 0 ||

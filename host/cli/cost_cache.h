@@ -1,9 +1,11 @@
-/* Cost models kept between runs, per device and estimator, in the user's cache directory
- * ($XDG_CACHE_HOME/tracklab/cost-models.tsv, else ~/.cache/...): one line each, device key,
- * estimator, seconds per sample, seconds per lookup, seconds per segment step ("-" where not
- * measured: an estimator that does not run on segments). A line of an older build, without
- * the last field, reads with per_segment NaN (advise measures that model again where it
- * needs the term); a line that does not parse is ignored (and dropped at the next store). */
+/* Cost models kept between runs, per device, estimator and medium kind, in the user's cache
+ * directory ($XDG_CACHE_HOME/tracklab/cost-models.tsv, else ~/.cache/...): one line each,
+ * device key, estimator, medium kind ("profile" or "volume": what it was calibrated on),
+ * seconds per sample, seconds per lookup, seconds per segment step ("-" where not measured:
+ * an estimator that does not run on segments, or a profile's model). A line of an older
+ * build, without the medium kind (four or five fields), reads as a profile's, with
+ * per_segment NaN where it has no fifth field; a line that does not parse is ignored (and
+ * dropped at the next store). */
 #ifndef TL_CLI_COST_CACHE_H
 #define TL_CLI_COST_CACHE_H
 
@@ -16,10 +18,18 @@ const char *cost_cache_path(void);
 /* "NAME | PLATFORM | DRIVER": what identifies a device's speed. */
 const char *cost_cache_device_key(const struct cl_target *target);
 
+/* What a model was calibrated on, and is used for: a profile's plane, or a volume's image
+ * (whose kernel costs more per sample and per lookup: many rays, each a table of knots). */
+enum cost_medium { COST_PROFILE, COST_VOLUME };
+/* "profile", "volume": the cache's field. */
+const char *cost_medium_name(enum cost_medium medium);
+
 /* 1 and *out if the cache has the model, else 0. */
-int cost_cache_find(const char *device_key, const char *estimator, struct cost_model *out);
+int cost_cache_find(const char *device_key, const char *estimator, enum cost_medium medium,
+                    struct cost_model *out);
 
 /* Adds or replaces the model; returns 0, or -1 (with a warning) if it could not be kept. */
-int cost_cache_store(const char *device_key, const char *estimator, const struct cost_model *model);
+int cost_cache_store(const char *device_key, const char *estimator, enum cost_medium medium,
+                     const struct cost_model *model);
 
 #endif
