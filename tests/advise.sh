@@ -123,6 +123,7 @@ def seconds(terms):
     c0, c1 = (float(x) for x in terms[:2])
     return c0 * rays + c1 * e["lookups"] + c["seconds_per_segment_step"] * e["segment_steps"]
 measured = e["verify"]["seconds_per_sample"]
+assert abs(e["verify"]["seconds_ratio"] / (measured / e["seconds_per_sample"]) - 1) < 1e-9, e
 assert abs(seconds(model["volume"]) / e["seconds_per_sample"] - 1) < 1e-9, e
 volume, profile = (abs(math.log(measured / seconds(model[k]))) for k in ("volume", "profile"))
 assert volume < profile, (measured, seconds(model["volume"]), seconds(model["profile"]))

@@ -15,6 +15,9 @@ struct verification {
     double seconds_spread;   /* half the range of the timed runs */
     double mean, variance, variance_se, bias, bias_se, lookups, lookups_se;
     double seconds_per_sample, seconds_per_sample_se;
+    /* Measured seconds per sample over the model's: the clock is no statistical quantity
+     * (other work on the device moves it), so this is a figure, not a test. */
+    double seconds_ratio;
     double error, error_se, efficiency, efficiency_se;
     /* |measured - predicted| in standard errors: of the variance (error), the lookups, and
      * of the efficiency counted in lookups (the statistical part, without the clock). */

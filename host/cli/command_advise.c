@@ -580,6 +580,7 @@ static void verify_job(struct job *j, const struct image *im, const struct cl_ta
     v->lookups_se = m.lookups_se;
     v->seconds_per_sample = m.seconds / n;
     v->seconds_per_sample_se = m.spread / n;
+    v->seconds_ratio = v->seconds_per_sample / p->seconds_per_sample;
     v->efficiency = 1.0 / (v->error * v->seconds_per_sample);
     double rel_error = v->error_se / v->error, rel_time = m.spread / m.seconds;
     v->efficiency_se = v->efficiency * sqrt(rel_error * rel_error + rel_time * rel_time);
