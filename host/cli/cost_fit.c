@@ -33,34 +33,72 @@ struct plane_timing time_plane(const struct run_definition *run, const struct cl
     return t;
 }
 
+/* One setup's timed runs, so that several setups can take turns on the device. */
+struct timed_setup {
+    const struct run_setup *setup;
+    struct config_class classes[2];
+    struct device_runner runner;
+    double seconds[MAX_REPEAT];
+    struct run_totals totals;
+};
+
+static void timed_open(struct timed_setup *t, const struct run_setup *setup,
+                       const struct cl_target *target, const struct variant_request *variant)
+{
+    t->setup = setup;
+    config_classes_build(t->classes, setup);
+    device_runner_open(&t->runner, target, setup, t->classes, variant);
+}
+
+/* Run i of the setup's samples; stats, where not NULL, gets every configuration's. */
+static void timed_run(struct timed_setup *t, int i, struct moments *stats)
+{
+    const struct run_setup *setup = t->setup;
+    struct run_state state;
+    run_state_init(&state, setup->count, 0, setup->run->samples, NULL, 0);
+    struct run_loop_options options = {.quiet = 1};
+    run_loop(&state, setup, &t->runner, 1, &options, &t->totals);
+    for (int c = 0; stats && c < setup->count; c++)
+        run_state_result(&state, c, &stats[c]);
+    run_state_free(&state);
+    t->seconds[i] = t->totals.seconds;
+}
+
+static struct plane_timing timed_close(struct timed_setup *t, int repeat)
+{
+    struct plane_timing timing = {median(t->seconds, repeat), 0.0, (double)t->totals.samples,
+                                  (double)t->totals.lookups};
+    timing.spread = 0.5 * (t->seconds[repeat - 1] - t->seconds[0]); /* sorted by median() */
+    device_runner_close(&t->runner);
+    config_classes_free(t->classes);
+    return timing;
+}
+
+void time_setups(const struct run_setup *const setups[], int count, const struct cl_target *target,
+                 const struct variant_request *variant, int repeat, struct moments *const stats[],
+                 struct plane_timing out[])
+{
+    if (repeat < 1 || repeat > MAX_REPEAT)
+        repeat = repeat < 1 ? 1 : MAX_REPEAT;
+    struct timed_setup *timed = calloc((size_t)count, sizeof *timed);
+    if (!timed)
+        tl_runtime_error("out of memory for %d timings", count);
+    for (int k = 0; k < count; k++)
+        timed_open(&timed[k], setups[k], target, variant);
+    for (int i = 0; i < repeat; i++)
+        for (int k = 0; k < count; k++)
+            timed_run(&timed[k], i, stats ? stats[k] : NULL);
+    for (int k = 0; k < count; k++)
+        out[k] = timed_close(&timed[k], repeat);
+    free(timed);
+}
+
 struct plane_timing time_setup(const struct run_setup *setup, const struct cl_target *target,
                                const struct variant_request *variant, int repeat,
                                struct moments *stats)
 {
-    if (repeat < 1 || repeat > MAX_REPEAT)
-        repeat = repeat < 1 ? 1 : MAX_REPEAT;
-    const struct run_definition *run = setup->run;
-    struct config_class classes[2];
-    config_classes_build(classes, setup);
-    struct device_runner runner;
-    device_runner_open(&runner, target, setup, classes, variant);
-    double seconds[MAX_REPEAT];
-    struct run_totals totals = {0};
-    for (int i = 0; i < repeat; i++) {
-        struct run_state state;
-        run_state_init(&state, setup->count, 0, run->samples, NULL, 0);
-        struct run_loop_options options = {.quiet = 1};
-        run_loop(&state, setup, &runner, 1, &options, &totals);
-        for (int c = 0; stats && c < setup->count; c++)
-            run_state_result(&state, c, &stats[c]);
-        run_state_free(&state);
-        seconds[i] = totals.seconds;
-    }
-    struct plane_timing t = {median(seconds, repeat), 0.0, (double)totals.samples,
-                             (double)totals.lookups};
-    t.spread = 0.5 * (seconds[repeat - 1] - seconds[0]); /* sorted by median() */
-    device_runner_close(&runner);
-    config_classes_free(classes);
+    struct plane_timing t;
+    time_setups(&setup, 1, target, variant, repeat, &stats, &t);
     return t;
 }
 

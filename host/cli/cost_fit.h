@@ -26,6 +26,13 @@ struct plane_timing time_setup(const struct run_setup *setup, const struct cl_ta
                                const struct variant_request *variant, int repeat,
                                struct moments *stats);
 
+/* The same for `count` setups, their runs taking turns (run 1 of each, then run 2 of
+ * each, ...), so that a change in the device's other load moves all their times alike,
+ * as a fit through their differences needs; stats NULL, or each setup's array (or NULL). */
+void time_setups(const struct run_setup *const setups[], int count, const struct cl_target *target,
+                 const struct variant_request *variant, int repeat, struct moments *const stats[],
+                 struct plane_timing out[]);
+
 /* The run on half its x range (whole numbers for a count). */
 struct run_definition half_x_plane(const struct run_definition *run);
 

@@ -6,8 +6,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-void image_measure(struct image_measurement *m, const struct parsed_args *args,
-                   const struct run_defaults *defaults, const struct cl_target *target, int repeat)
+void image_measurement_build(struct image_measurement *m, const struct parsed_args *args,
+                             const struct run_defaults *defaults, const struct cl_target *target)
 {
     run_request_build(&m->request, args, defaults);
     if (!m->request.run.rays)
@@ -16,6 +16,12 @@ void image_measure(struct image_measurement *m, const struct parsed_args *args,
     m->stats = malloc((size_t)m->setup.count * sizeof *m->stats);
     if (!m->stats)
         tl_runtime_error("out of memory for an image of %d rays", m->setup.count);
+}
+
+void image_measure(struct image_measurement *m, const struct parsed_args *args,
+                   const struct run_defaults *defaults, const struct cl_target *target, int repeat)
+{
+    image_measurement_build(m, args, defaults, target);
     m->timing = time_setup(&m->setup, target, &m->request.variant, repeat, m->stats);
 }
 

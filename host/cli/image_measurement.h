@@ -18,6 +18,9 @@ struct image_measurement {
  * runs of it on target; free with image_measurement_free. */
 void image_measure(struct image_measurement *m, const struct parsed_args *args,
                    const struct run_defaults *defaults, const struct cl_target *target, int repeat);
+/* The same without the timing (time_setups times several measurements' setups in turns). */
+void image_measurement_build(struct image_measurement *m, const struct parsed_args *args,
+                             const struct run_defaults *defaults, const struct cl_target *target);
 void image_measurement_free(struct image_measurement *m);
 
 /* Ray i's share of the image's error, measured and from the closed forms, and the variance
