@@ -23,9 +23,9 @@ static const struct {
     const char *volume, *view, *density_scale, *size, *samples;
 } IMAGE = {"cloud", "+z", "4", "16x16", "16384"};
 
-/* The model through two timings of the same samples, `dear` with more lookups than `cheap`.
- * Where timing noise swamped their difference (a fit not positive), all of dear's time goes
- * to its lookups. */
+/* The model through two timings that differ in lookups per sample, `dear` with more than
+ * `cheap`. Where timing noise swamped their difference (a fit not positive), all of dear's
+ * time goes to its lookups. */
 static struct cost_model positive_fit(const struct estimator *e, const struct plane_timing *dear,
                                       const struct plane_timing *cheap)
 {

@@ -49,12 +49,13 @@ static const struct command_spec commands[COMMAND_COUNT] = {
                     "the best parameters of every estimator for a medium, ranked by efficiency",
                     "For every estimator, searches its parameters for the largest predicted\n"
                     "efficiency 1 / (error x seconds per sample) from its closed forms (else a\n"
-                    "short pilot run) and the device's cost model (calibrated once per device\n"
-                    "and estimator, then cached); biased estimators count their bias at the\n"
-                    "budget. A single value of a parameter option fixes that parameter. On a\n"
-                    "volume, the estimators that run on majorant segments also get the grid\n"
-                    "resolution, the control and the majorant scale searched, the cost model\n"
-                    "charging each step of the walk through the segments.\n"
+                    "short pilot run) and the device's cost model (calibrated once per device,\n"
+                    "estimator and kind of medium, a profile on bump and a volume on a volume's\n"
+                    "image, then cached); biased estimators count their bias at the budget. A\n"
+                    "single value of a parameter option fixes that parameter. On a volume, the\n"
+                    "estimators that run on majorant segments also get the grid resolution, the\n"
+                    "control and the majorant scale searched, the cost model charging each step\n"
+                    "of the walk through the segments.\n"
                     "--verify renders every recommendation at the budget and compares."},
     [CMD_VOLUMES] = {"volumes", "[FILE[:GRID]|NAME] | make NAME --out FILE.vdb",
                      "list a volume file's grids or the built-in volumes; write a built-in as .vdb",
@@ -248,8 +249,9 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "render every recommendation at the budget and compare with the prediction", ON(CMD_ADVISE),
      NULL},
     {OPT_RECALIBRATE, "--recalibrate", 0, NULL,
-     "measure the device's cost models again instead of taking them from the cache", ON(CMD_ADVISE),
-     NULL},
+     "measure the device's cost models for this kind of medium again instead of taking\n"
+     "them from the cache",
+     ON(CMD_ADVISE), NULL},
     {OPT_COST_MODEL, "--cost-model", 0, "NS,NS[,NS]",
      "nanoseconds per sample, per lookup and (on majorant segments) per step of the\n"
      "walk through them, for every estimator (e.g. from 'tracklab bench' elsewhere;\n"
