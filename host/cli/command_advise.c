@@ -1,10 +1,11 @@
 /* tracklab advise: for a medium, every estimator's best parameters by predicted efficiency
  * (core/optimise.h, or a pilot run where there is no closed-form variance), with the
- * device's cost model (cli/cost_fit.h, cached by cli/cost_cache.h), ranked; --verify
+ * device's cost model (cli/advise_calibrate.h, cached by cli/cost_cache.h), ranked; --verify
  * renders each recommendation at the budget and compares. The medium is a profile, one ray
  * of a volume (--volume --ray, a profile too), or the image of a volume's view (--volume
  * without --ray): its rays' errors and costs add up. */
 #include "cli/advise.h"
+#include "cli/advise_calibrate.h"
 #include "cli/commands.h"
 #include "cli/cost_cache.h"
 #include "cli/cost_fit.h"
@@ -24,7 +25,6 @@
 
 enum {
     MIN_SAMPLES = 1024, /* one chunk: the least a variance at the budget is measured from */
-    CALIBRATION_REPEAT = 3,
     VERIFY_REPEAT = 3,
     VERIFY_COPIES = 64,
     PILOT_SAMPLES = 4096,
@@ -200,107 +200,6 @@ static struct run_definition copies_run(const struct job *j, const double *param
     return run;
 }
 
-/* bench's cost model on bench's workload (bump, T = 0.05) on a smaller plane: at most 64x64
- * of the default axes, 2^22 samples in all. */
-static struct cost_model calibrate(const struct job *j, const struct cl_target *target)
-{
-    const struct estimator *e = j->e;
-    struct parsed_args a = j->args;
-    a.value[OPT_PROFILE] = "bump";
-    a.value[OPT_VOLUME] = a.value[OPT_VIEW] = a.value[OPT_RAY] = a.value[OPT_DENSITY_SCALE] = NULL;
-    a.value[OPT_TRANSMITTANCE] = "0.05";
-    const struct estimator_param *x = &e->params[e->x_param];
-    int width = x->integer ? (int)fmin(x->default_hi - x->default_lo + 1, 64) : 64;
-    int height = e->y_param >= 0 ? 64 : 1;
-    char size[32], samples[32];
-    snprintf(size, sizeof size, "%dx%d", width, height);
-    snprintf(samples, sizeof samples, "%d", (1 << 22) / (width * height));
-    a.value[OPT_SIZE] = size;
-    a.value[OPT_SAMPLES] = samples;
-    static struct run_request calibration;
-    struct run_defaults defaults = {e->name, "bump", 0.05, 1024, 0, 0};
-    run_request_build(&calibration, &a, &defaults);
-    struct plane_timing full =
-        time_plane(&calibration.run, target, &calibration.variant, CALIBRATION_REPEAT, NULL);
-    struct run_definition half_run = half_x_plane(&calibration.run);
-    struct plane_timing half =
-        time_plane(&half_run, target, &calibration.variant, CALIBRATION_REPEAT, NULL);
-    run_request_free(&calibration);
-    struct cost_model c = cost_model_fit(&full, &half);
-    if (!(c.per_sample >= 0.0) || !(c.per_lookup > 0.0)) {
-        /* Timing noise swamped the difference of the two planes: all in the lookups. */
-        fprintf(stderr,
-                "tracklab: warning: %s's cost fit was not positive (%.3g ns per sample, %.3g "
-                "per lookup); taking %.3g ns per lookup and nothing per sample (advise "
-                "--recalibrate measures it again)\n",
-                j->e->name, 1e9 * c.per_sample, 1e9 * c.per_lookup,
-                1e9 * full.seconds / full.lookups);
-        c = (struct cost_model){0.0, full.seconds / full.lookups, NAN};
-    }
-    return c;
-}
-
-/* An image of a built-in volume (the same voxels on every machine): the cloud at density
- * scale 4, 16x16 rays, 2^22 samples or so, on a majorant grid of `cells` (the mean control
- * where the estimator takes one). Its kernel seconds, lookups, and the segment steps its
- * closed forms expect (core/segments.h), of the rays that run. */
-struct image_timing {
-    double seconds, lookups, steps;
-};
-
-static struct image_timing time_calibration_image(const struct job *j, const char *cells,
-                                                  const struct cl_target *target)
-{
-    const struct estimator *e = j->e;
-    struct parsed_args a = j->args;
-    a.value[OPT_PROFILE] = a.value[OPT_RAY] = a.value[OPT_TRANSMITTANCE] = NULL;
-    a.value[OPT_VOLUME] = "cloud";
-    a.value[OPT_VIEW] = "+z";
-    a.value[OPT_DENSITY_SCALE] = "4";
-    a.value[OPT_SIZE] = "16x16";
-    a.value[OPT_MAJORANT_GRID] = cells;
-    a.value[OPT_CONTROL] = estimator_param_index(e, "mu_c") >= 0 ? "mean" : NULL;
-    a.value[OPT_SAMPLES] = "16384";
-    struct run_defaults defaults = {e->name, NULL, 0.0, 16384, 0, 0};
-    struct image_measurement m;
-    image_measure(&m, &a, &defaults, target, CALIBRATION_REPEAT);
-    double n = (double)m.request.run.samples;
-    struct image_timing t = {m.timing.seconds, m.timing.lookups, 0.0};
-    for (int i = 0; i < m.setup.count; i++) {
-        const struct config_setup *c = &m.setup.configs[i];
-        if (!c->empty) /* empty rays are not run */
-            t.steps +=
-                n * estimator_segment_steps(e, &c->context, c->params, m.request.run.sampling);
-    }
-    image_measurement_free(&m);
-    return t;
-}
-
-/* The per-segment term, for an estimator that runs on segments: the calibration image on a
- * grid of 32^3 cells, whose walk crosses some 32 segments per sample and looks up mu less
- * than once, against the same image on one cell. Their difference in time beyond c1 x
- * their difference in lookups, over the segment steps, is the walk's: the image's own
- * per-sample cost (measured here at 4 times bump's: many rays, tables of knots) cancels,
- * where a remainder after bump's c0 would put it on the segments. */
-static double calibrate_segments(const struct job *j, const struct cost_model *c,
-                                 const struct cl_target *target)
-{
-    struct image_timing one = time_calibration_image(j, "1", target);
-    struct image_timing fine = time_calibration_image(j, "32", target);
-    double per_segment =
-        (fine.seconds - one.seconds - c->per_lookup * (fine.lookups - one.lookups)) / fine.steps;
-    if (!(per_segment > 0.0) || !isfinite(per_segment)) {
-        /* Timing noise swamped the walk's time. */
-        fprintf(stderr,
-                "tracklab: warning: %s's segment walk measured no time beyond its lookups "
-                "(%.3g ns per segment step); taking nothing per segment step (advise "
-                "--recalibrate measures it again)\n",
-                j->e->name, 1e9 * per_segment);
-        per_segment = 0.0;
-    }
-    return per_segment;
-}
-
 /* The model printed: "48.3 ns per sample + 2.29 ns per lookup + 1.06 ns per segment step". */
 static const char *cost_text(const struct cost_model *c)
 {
@@ -313,11 +212,13 @@ static const char *cost_text(const struct cost_model *c)
     return text;
 }
 
-/* segments: the advice walks segments (an estimator on them, a volume's medium), so the
- * model needs its per-segment term. A model without it (calibrated for a profile, or an
- * older build's cache line) keeps its other terms and gets that one measured and kept. */
+/* The job's model: --cost-model's, the cache's for the medium kind, or calibrated on that
+ * kind and kept. segments: the advice walks segments (an estimator on them, a volume's
+ * medium), so the model needs its per-segment term, which a volume's calibration measures;
+ * a cached volume model without it is calibrated again. */
 static void choose_cost_model(struct job *j, const struct cost_model *given,
-                              const struct cl_target *target, int recalibrate, int segments)
+                              const struct cl_target *target, enum cost_medium medium,
+                              int recalibrate, int segments)
 {
     struct advice *a = &j->advice;
     if (given) {
@@ -327,28 +228,23 @@ static void choose_cost_model(struct job *j, const struct cost_model *given,
             a->cost.per_segment = 0.0; /* the caller said so once */
         return;
     }
-    const char *key = cost_cache_device_key(target);
-    int cached = !recalibrate && cost_cache_find(key, j->e->name, &a->cost);
+    const char *key = cost_cache_device_key(target), *kind = cost_medium_name(medium);
+    int cached = !recalibrate && cost_cache_find(key, j->e->name, medium, &a->cost) &&
+                 !(segments && isnan(a->cost.per_segment));
+    struct calibration calibration = {.timed = ""};
     if (!cached) {
         if (!quiet)
-            fprintf(stderr, "tracklab: calibrating the cost model of %s on %s\n", j->e->name,
-                    target->name);
-        a->cost = calibrate(j, target);
+            fprintf(stderr, "tracklab: calibrating the cost model of %s for a %s on %s\n",
+                    j->e->name, kind, target->name);
+        advise_calibrate(&j->args, j->e, medium, target, &calibration);
+        a->cost = calibration.model;
+        cost_cache_store(key, j->e->name, medium, &a->cost);
     }
-    int walk = segments && isnan(a->cost.per_segment);
-    if (walk) {
-        if (cached && !quiet)
-            fprintf(stderr,
-                    "tracklab: the cached cost model of %s has no per-segment term: measuring "
-                    "it\n",
-                    j->e->name);
-        a->cost.per_segment = calibrate_segments(j, &a->cost, target);
-    }
-    a->cost_source = cached && !walk ? "cache" : "calibrated";
-    if (!cached || walk)
-        cost_cache_store(key, j->e->name, &a->cost);
+    a->cost_source = cached ? "cache" : "calibrated";
+    a->cost_medium = kind;
     if (!quiet)
-        fprintf(stderr, "tracklab: %s: %s (%s)\n", j->e->name, cost_text(&a->cost), a->cost_source);
+        fprintf(stderr, "tracklab: %s: %s (%s model, %s%s%s)\n", j->e->name, cost_text(&a->cost),
+                kind, a->cost_source, cached ? "" : " on ", calibration.timed);
 }
 
 static int is_at_bound(const struct job *j, const struct advise_medium *m)
@@ -546,15 +442,14 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
     struct run_definition run = copies_run(j, p->params, copies, samples / (uint64_t)copies);
     struct estimator_context ctx = context_of(j);
     /* On a grid, the ray's segments (its parameters their depths, as predicted). */
-    struct grid_rays rays = {0};
     const struct grid_choice *choice = &j->advice.choice;
     if (j->advice.on_grid && choice->cells > 1) {
-        volume_request_grid_rays(grid.args, choice->cells, grid.plain, grid.points, 1, &rays);
-        grid_rays_set(&rays,
+        struct grid_rays *rays = grid_search_rays(&grid, choice->cells);
+        grid_rays_set(rays,
                       choice->control >= 0 ? (enum control_kind)choice->control : CONTROL_NONE,
                       choice->scale);
-        run.profile = rays.rays[0];
-        ctx.profile = &rays.rays[0];
+        run.profile = rays->rays[0];
+        ctx.profile = &rays->rays[0];
     }
     struct moments *stats = malloc((size_t)copies * sizeof *stats), m;
     if (!stats)
@@ -591,8 +486,6 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
         out->variance_se * out->variance_se +
         (j->e->unbiased ? 0.0
                         : 4.0 * n * bias * bias * sd_variance + 2.0 * sd_variance * sd_variance));
-    if (rays.count)
-        grid_rays_free(&rays);
 }
 
 /* The recommendation rendered on the image itself, every ray at the budget's samples, its
@@ -687,6 +580,7 @@ static void verify_job(struct job *j, const struct image *im, const struct cl_ta
     v->lookups_se = m.lookups_se;
     v->seconds_per_sample = m.seconds / n;
     v->seconds_per_sample_se = m.spread / n;
+    v->seconds_ratio = v->seconds_per_sample / p->seconds_per_sample;
     v->efficiency = 1.0 / (v->error * v->seconds_per_sample);
     double rel_error = v->error_se / v->error, rel_time = m.spread / m.seconds;
     v->efficiency_se = v->efficiency * sqrt(rel_error * rel_error + rel_time * rel_time);
@@ -861,21 +755,31 @@ static int fix_at_one_cell(const char *param, double value)
     return used;
 }
 
+/* The grids above one cell to search: --majorant-grid's where it gives N > 1, none where
+ * it gives 1, else 2, 4, ... up to the finest. Returns how many. */
+static int grids_to_search(int fixed, int finest, int cells[24])
+{
+    int count = 0;
+    if (fixed > 1)
+        cells[count++] = fixed;
+    for (int n = 2; !fixed && n <= finest && count < 24; n *= 2)
+        cells[count++] = n;
+    return count;
+}
+
 /* On a volume: the grids to search (1, 2, 4, ... up to the finest the volume allows, or
  * --majorant-grid's), what --control and --majorant-scale fix, and which jobs are searched
- * on grids above one cell. The medium's rays: plain, each through its point of the view. */
+ * on grids above one cell; then each grid's rays, for those jobs, built once from one
+ * opening of the volume. The medium's rays: plain, each through its point of the view. */
 static void take_grid_options(const struct parsed_args *args, const struct profile *plain,
                               const double *points, int count)
 {
     const char *cells = args->value[OPT_MAJORANT_GRID], *kind = args->value[OPT_CONTROL];
     const char *scale = args->value[OPT_MAJORANT_SCALE];
-    grid = (struct grid_search){.args = args,
-                                .plain = plain,
-                                .points = points,
-                                .count = count,
-                                .control = kind ? (int)parse_control_kind(kind) : -1,
+    grid = (struct grid_search){.control = kind ? (int)parse_control_kind(kind) : -1,
                                 .scale = scale ? parse_majorant_scale(scale) : NAN};
-    int fixed = cells ? parse_majorant_grid(cells) : 0, finest = volume_request_finest_grid(args);
+    struct opened_volume *volume = volume_request_open(args);
+    int fixed = cells ? parse_majorant_grid(cells) : 0, finest = volume_request_finest_grid(volume);
     if (fixed > finest)
         tl_usage_error("--majorant-grid %d: give 1 to %d cells per axis (one voxel per cell at "
                        "most along the volume's shortest axis)",
@@ -883,8 +787,9 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
     refuse_both(args, "mubar", OPT_MAJORANT_SCALE);
     refuse_both(args, "mu_c", OPT_CONTROL);
     double control = 0.0; /* the rays' units; a --ray's transmittance scales them */
-    volume_request_global(args, grid.control >= 0 ? (enum control_kind)grid.control : CONTROL_NONE,
-                          1.0, &grid.bound, &control);
+    volume_request_global(volume,
+                          grid.control >= 0 ? (enum control_kind)grid.control : CONTROL_NONE, 1.0,
+                          &grid.bound, &control);
     grid.bound *= plain[0].scale;
     if (kind && !fix_at_one_cell("mu_c", control * plain[0].scale))
         tl_usage_error("no estimator of --estimators takes a control (mu_c), which --control "
@@ -892,16 +797,16 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
     if (scale && !fix_at_one_cell("mubar", grid.scale * grid.bound))
         tl_usage_error("no estimator of --estimators takes mubar, which --majorant-scale sets: "
                        "drop it or add one that does");
-    for (int n = 2; !fixed && n <= finest && grid.cell_count < 24; n *= 2)
-        grid.cells[grid.cell_count++] = n;
-    if (fixed > 1)
-        grid.cells[grid.cell_count++] = fixed;
+    int grid_cells[24], grid_count = grids_to_search(fixed, finest, grid_cells);
     grid_fixed = fixed > 1;
-    for (int k = 0; k < job_count; k++)
+    grid_on = grid_count > 0;
+    int on_segments = 0, searched = 0;
+    for (int k = 0; k < job_count; k++) {
         jobs[k].advice.on_grid = jobs[k].e->segments;
-    for (int k = 0; k < job_count; k++)
-        jobs[k].grids = jobs[k].advice.on_grid && grid.cell_count && !kept_off_grids(&jobs[k]);
-    grid_on = grid.cell_count > 0;
+        jobs[k].grids = jobs[k].advice.on_grid && grid_on && !kept_off_grids(&jobs[k]);
+        on_segments |= jobs[k].advice.on_grid;
+        searched |= jobs[k].grids;
+    }
     if (grid_fixed && job_names(held_by_constants)[0])
         tl_usage_error("--majorant-grid %d: on a grid the segments set mubar and mu_c, which "
                        "--mubar or --mu-c fixes for %s: drop one of them",
@@ -910,13 +815,16 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
         tl_usage_error("--majorant-grid %d: %s on majorant segments needs majorants that bound "
                        "mu: give --majorant-scale 1 or more",
                        fixed, job_names(held_by_scale));
-    int segments = 0;
-    for (int k = 0; k < job_count; k++)
-        segments |= jobs[k].e->segments;
-    if (grid_fixed && !segments)
+    if (grid_fixed && !on_segments)
         tl_usage_error("--majorant-grid %d: no estimator of --estimators runs on majorant "
                        "segments; drop it or add one that does (%s)",
                        fixed, estimator_segment_names());
+    for (int c = 0; searched && c < grid_count; c++) {
+        struct grid_rays rays;
+        volume_request_grid_rays(volume, grid_cells[c], plain, points, count, &rays);
+        grid_search_add(&grid, &rays);
+    }
+    volume_request_close(volume);
 }
 
 /* What the grid search leaves out, and a given cost model without the segments' term. */
@@ -994,7 +902,8 @@ int command_advise(int argc, char **argv)
         cl_choose_device(jobs[0].request.device_spec, &target);
     for (int k = 0; k < job_count; k++)
         choose_cost_model(&jobs[k], has_given ? &given : NULL, &target,
-                          args.value[OPT_RECALIBRATE] != NULL, jobs[k].grids);
+                          volume ? COST_VOLUME : COST_PROFILE, args.value[OPT_RECALIBRATE] != NULL,
+                          jobs[k].grids);
     advise_all(&medium, &budget, &target);
 
     qsort(jobs, (size_t)job_count, sizeof jobs[0], compare_advice);
@@ -1032,6 +941,7 @@ int command_advise(int argc, char **argv)
         outputs_commit();
     for (int k = 0; k < job_count; k++)
         run_request_free(&jobs[k].request);
+    grid_search_free(&grid);
     image_free(&image);
     return TL_EXIT_OK;
 }
