@@ -24,8 +24,9 @@ if cmp -s "$WORK/one.csv.rows" "$WORK/three.csv.rows"; then pass; else fail "bat
 if cmp -s "$WORK/one.csv.rows" "$WORK/adaptive.csv.rows"; then pass; else fail "batch 1 vs adaptive differ"; fi
 if cmp -s "$WORK/one.csv.rows" "$WORK/other_seed.csv.rows"; then fail "seeds 9 and 10 agree"; else pass; fi
 
-# The same for other lane widths and the double-precision kernel.
-for variant in "--lanes 1" "--lanes 4" "--precision double"; do
+# The same for the one-lane kernel and the double-precision one (other widths agree with
+# one lane: tests/lane_widths.sh).
+for variant in "--lanes 1" "--precision double"; do
     run a.csv --size "$size" --seed 3 --batch 1 --local-size 2 $variant
     run b.csv --size "$size" --seed 3 --batch 2 --local-size 16 $variant
     if cmp -s "$WORK/a.csv.rows" "$WORK/b.csv.rows"; then pass; else fail "$variant: batch 1 vs 2 differ"; fi

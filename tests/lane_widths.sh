@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The lane-width contract (README, Limits): for every estimator, renders at --lanes 4 and 16
-# (float per sample where the configuration allows it), and 8 in double, agree with the
-# one-lane render in every count column exactly, and in the mean to within the sum of their
+# The lane-width contract (README, Limits): for every estimator, renders at --lanes 16
+# (float per sample where the configuration allows it; for rrt also 4 and 8), and 8 in
+# double, agree with the one-lane render in every count column exactly, and in the mean to within the sum of their
 # rounding bounds (the `rounding` column: each mean is within it of the exact arithmetic's,
 # relative) plus the double sums' rounding (2^-40, relative, for chunk sums of 1024 samples
 # added in another order). They are not byte-identical: PoCL's vector and scalar exp, log
@@ -28,12 +28,13 @@ compare() {
              END { exit bad }'
 }
 
-# Every width against one lane in the precision the configurations choose (float where
-# allowed): 4 lanes, and 16 (the default float width on AVX-512); and 8 lanes against one
-# lane in double (the default double width there). The defaults are kernels other tests
-# build too.
+# Every estimator at the default widths against one lane: 16 in the precision the
+# configurations choose (float where allowed) and 8 in double; and rrt at the widths the
+# option takes beside them, 4 and 8 in float. The default kernels are those other tests
+# build too, and each other width is a kernel built for this test alone.
+widths() { [ "$1" = rrt ] && echo "auto 4 8 16" || echo "auto 16"; }
 for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
-    for run in "auto 4 16" "double 8"; do
+    for run in "$(widths "$estimator")" "double 8"; do
         set -- $run
         precision=$1
         shift

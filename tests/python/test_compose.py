@@ -57,8 +57,8 @@ def estimators_of(d):
 
 
 def compose(data, out, *extra, formats="png"):
-    """python -m tracklab.figures in this process: (status, stderr). PNG alone but where
-    the PDFs are asked for: what is tested is composing, and the PDF's fonts took a third
+    """python -m tracklab.figures in this process: (status, stderr). PNG alone: what is
+    tested is composing (test_figures checks the PDFs), and the PDFs' fonts took a third
     of the time."""
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
@@ -133,13 +133,11 @@ def check_set(out, estimators, profiles, where, figures="1,2,3,4", formats="png"
 # ---- every set (sample counts), every estimator: figures 1-4 from the first set, figure 4
 # and the table (what the sample count changes: zero and rounding errors) from the others
 for i, data in enumerate(SETS):
-    def t_set(data=data, figures="1,2,3,4" if i == 0 else "4",
-              formats="png,pdf" if i == 0 else "png"):
+    def t_set(data=data, figures="1,2,3,4" if i == 0 else "4"):
         out = WORK / f"out-{data.name}"
-        status, err = compose(data, out, "--figures", figures, formats=formats)
+        status, err = compose(data, out, "--figures", figures)
         assert status == 0 and not err, (status, err)
-        rows = check_set(out, estimators_of(data), testlib.PROFILES, data.name, figures,
-                         formats)
+        rows = check_set(out, estimators_of(data), testlib.PROFILES, data.name, figures)
         check_listed(rows, data)
         # on const, ray marching's only error is rounding, at any sample count
         rm = [r for r in rows if r["profile"] == "const" and r["estimator"] == "ray-marching"]

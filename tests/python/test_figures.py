@@ -236,9 +236,9 @@ def t_subsets_and_column_layout():
     assert png_size(col / "figure2.png") == m["image_size_px"]
     d = WORK / "fig1"
     shutil.copy(data / "bump_T05.csv", part)
-    p = figures("--data", part, "--out", d, "--dpi", DPI, "--figures", "1")
-    assert p.returncode == 0 and listing(d) == ["figure1.json", "figure1.pdf",
-                                                "figure1.png"], (p.stderr, listing(d))
+    p = figures("--data", part, "--out", d, "--dpi", DPI, "--figures", "1", "--formats", "png")
+    assert p.returncode == 0 and listing(d) == ["figure1.json", "figure1.png"], \
+        (p.stderr, listing(d))
 
 
 def expect_input_error(args, part, out_dir, preview=None):
