@@ -209,10 +209,16 @@ tracklab_script_test(sweep sweep.sh)
 # figure_compose and figure_toy_estimator are left to the end: started beside figure_script
 # they compile the same kernels into the cold cache at the same time, which costs what the
 # packing gains (a fresh clone measured no gain from starting them first).
+# The costs are seconds measured on a fresh clone here, the volume tests' too: defined last,
+# they ran last, the longest of them alone at the end.
 set_tests_properties(figure_script PROPERTIES COST 250)
-set_tests_properties(rusticl figure_command python_plot PROPERTIES COST 60)
-set_tests_properties(python_loader unbiased_unbiased_ray_marching install independent_estimator_distributions
-                     PROPERTIES COST 30)
+set_tests_properties(rusticl figure_command install independent_estimator_distributions
+                     PROPERTIES COST 15)
+foreach(test volume_image_reference volume_ray_reference advise_volume slurm advise volume_image)
+  if(TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST 20)
+  endif()
+endforeach()
 
 # Every test, those defined above included: the build's own PoCL cache (kernels compiled
 # once per suite, shared by the tests) and a time limit.

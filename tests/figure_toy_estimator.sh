@@ -69,7 +69,7 @@ if [ -z "$PYTHON" ] || ! "$PYTHON" -c "import numpy, matplotlib, pandas, PIL" 2>
     exit $([ -n "${CI:-}" ] && echo 1 || echo 77)
 fi
 "$TOY" estimators --json set/estimators.json
-if PYTHONPATH=$WORK/src/python "$PYTHON" -m tracklab.figures --data set --out fig --figures 4 \
+if PYTHONPATH=$WORK/src/python "$PYTHON" -m tracklab.figures --data set --out fig --figures 4 --formats png \
     --dpi 20 2>stderr; then
     pass
 else

@@ -27,7 +27,7 @@ TRACKLAB, WORK = testlib.setup()
 KNOWN = testlib.estimators(TRACKLAB)
 
 checks = testlib.Checks("test_figures")
-DPI = 50
+DPI = 30  # small and fast: sizes are checked against whatever dpi it is
 FIG_ROWS = {1: ["const", "ramp_up", "ramp_down", "step", "bump"],
             2: ["spike", "hole", "cos", "expfall"]}
 FIG_ROWS[3] = FIG_ROWS[1] + FIG_ROWS[2]
