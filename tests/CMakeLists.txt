@@ -221,6 +221,12 @@ foreach(test volume_image_reference volume_ray_reference advise_volume slurm adv
 endforeach()
 
 # Every test, those defined above included: the build's own PoCL cache (kernels compiled
-# once per suite, shared by the tests) and a time limit.
+# once per suite, shared by the tests) and a time limit; and every test but the one that
+# compiles the shared kernels into that cache needs it to have run (ctest runs it first, and
+# with -R too).
 get_property(all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${all_tests} PROPERTIES ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 600)
+tracklab_script_test(kernel_cache kernel_cache.sh)
+set_tests_properties(kernel_cache PROPERTIES FIXTURES_SETUP kernels
+                     ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 600)
+set_tests_properties(${all_tests} PROPERTIES FIXTURES_REQUIRED kernels)
