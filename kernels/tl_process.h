@@ -135,31 +135,43 @@ TL_FUNC tl_real tl_segment_advance(const tl_process *walk, tl_real x, tl_u32 *s,
  * point, Poisson points fall uniformly in the majorant's optical depth. The other lanes
  * keep their point and walk nothing: their sample has ended (a delta walk absorbed, a
  * Poisson count used up) and the rest of the block's draws are not theirs to walk. */
+/* The walk's state lane by lane, for the walks' scalar loops: each lane's point, depth and
+ * segment, and whether it walks (its sample goes on). */
+typedef struct {
+    tl_real at[TL_LANES], depth[TL_LANES];
+    tl_u32 segment[TL_LANES], walks[TL_LANES];
+} tl_lane_walk;
+
+TL_FUNC void tl_lane_walk_load(const tl_process *p, tl_vmask live, tl_lane_walk *w)
+{
+    TL_VSTORE(p->x, w->at);
+    TL_VSTORE(p->depth, w->depth);
+    TL_VSTORE(p->segment, w->segment);
+    TL_VSTORE(TL_ONES(TL_IMASK(live)), w->walks);
+}
+
 TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
 {
-    tl_real at[TL_LANES], draw[TL_LANES], depth[TL_LANES];
-    tl_u32 segment[TL_LANES], walks[TL_LANES];
-    TL_VSTORE(p->x, at);
+    tl_lane_walk w;
+    tl_real draw[TL_LANES];
+    tl_lane_walk_load(p, live, &w);
     TL_VSTORE(u, draw);
-    TL_VSTORE(p->depth, depth);
-    TL_VSTORE(p->segment, segment);
-    TL_VSTORE(TL_ONES(TL_IMASK(live)), walks);
     for (int i = 0; i < TL_LANES; i++) {
-        if (!walks[i])
+        if (!w.walks[i])
             continue;
         if (p->sampling == TL_SAMPLING_POISSON) {
-            segment[i] = 0u;
-            depth[i] = draw[i] * p->total_depth;
-            at[i] = tl_segment_advance(p, (tl_real)0, &segment[i], depth[i]);
+            w.segment[i] = 0u;
+            w.depth[i] = draw[i] * p->total_depth;
+            w.at[i] = tl_segment_advance(p, (tl_real)0, &w.segment[i], w.depth[i]);
         } else {
             tl_real step = -TL_LOG(draw[i]);
-            depth[i] += step;
-            at[i] = tl_segment_advance(p, at[i], &segment[i], step);
+            w.depth[i] += step;
+            w.at[i] = tl_segment_advance(p, w.at[i], &w.segment[i], step);
         }
     }
-    p->segment = TL_VLOAD(segment);
-    p->depth = TL_VLOAD(depth);
-    return TL_VLOAD(at);
+    p->segment = TL_VLOAD(w.segment);
+    p->depth = TL_VLOAD(w.depth);
+    return TL_VLOAD(w.at);
 }
 
 /* The end of the last segment with a majorant, and that segment in *s: where an own point
@@ -178,28 +190,25 @@ TL_FUNC tl_real tl_segment_last_point(const tl_profile *p, tl_u32 *s)
  * beyond it (a comb's points come in order) and starts from 0 otherwise. */
 TL_FUNC tl_vreal tl_segment_place(tl_process *p, tl_vmask live, tl_vreal y)
 {
-    tl_real at[TL_LANES], target[TL_LANES], depth[TL_LANES];
-    tl_u32 segment[TL_LANES], walks[TL_LANES];
-    TL_VSTORE(p->x, at);
+    tl_lane_walk w;
+    tl_real target[TL_LANES];
+    tl_lane_walk_load(p, live, &w);
     TL_VSTORE(y * p->total_depth, target);
-    TL_VSTORE(p->depth, depth);
-    TL_VSTORE(p->segment, segment);
-    TL_VSTORE(TL_ONES(TL_IMASK(live)), walks);
     for (int i = 0; i < TL_LANES; i++) {
-        if (!walks[i])
+        if (!w.walks[i])
             continue;
-        if (!(target[i] >= depth[i])) {
-            at[i] = depth[i] = (tl_real)0;
-            segment[i] = 0u;
+        if (!(target[i] >= w.depth[i])) {
+            w.at[i] = w.depth[i] = (tl_real)0;
+            w.segment[i] = 0u;
         }
-        at[i] = tl_segment_advance(p, at[i], &segment[i], target[i] - depth[i]);
-        if (segment[i] >= p->profile->segment_count)
-            at[i] = tl_segment_last_point(p->profile, &segment[i]);
-        depth[i] = target[i];
+        w.at[i] = tl_segment_advance(p, w.at[i], &w.segment[i], target[i] - w.depth[i]);
+        if (w.segment[i] >= p->profile->segment_count)
+            w.at[i] = tl_segment_last_point(p->profile, &w.segment[i]);
+        w.depth[i] = target[i];
     }
-    p->x = TL_VLOAD(at);
-    p->segment = TL_VLOAD(segment);
-    p->depth = TL_VLOAD(depth);
+    p->x = TL_VLOAD(w.at);
+    p->segment = TL_VLOAD(w.segment);
+    p->depth = TL_VLOAD(w.depth);
     return p->x;
 }
 
