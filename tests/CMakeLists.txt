@@ -222,11 +222,12 @@ endforeach()
 
 # Every test, those defined above included: the build's own PoCL cache (kernels compiled
 # once per suite, shared by the tests) and a time limit; and every test but the one that
-# compiles the shared kernels into that cache needs it to have run (ctest runs it first, and
-# with -R too).
+# compiles the shared kernels into that cache starts after it, in a whole run. An ordering,
+# not a fixture: its failure (a kernel that does not build, or LeakSanitizer's tracer
+# crashing at its exit in the sanitized suite) fails it alone, not every test, and a run of
+# some tests (-R) does not run it.
 get_property(all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${all_tests} PROPERTIES ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 600)
 tracklab_script_test(kernel_cache kernel_cache.sh)
-set_tests_properties(kernel_cache PROPERTIES FIXTURES_SETUP kernels
-                     ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 600)
-set_tests_properties(${all_tests} PROPERTIES FIXTURES_REQUIRED kernels)
+set_tests_properties(kernel_cache PROPERTIES ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 600)
+set_tests_properties(${all_tests} PROPERTIES DEPENDS kernel_cache)

@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
 # The kernels most tests share, compiled into the suite's PoCL cache before any other test
-# starts (ctest's fixture "kernels"): every estimator's default kernels, float and double,
-# with each of its samplings. Tests started together on an empty cache each compiled them,
-# since PoCL does not hold back a second build of what it is building; a fresh clone's
-# suite measured 601 s against 671 s of test time for two orders of the same tests. Two
+# starts (every other test DEPENDS on this one): every estimator's default kernels, float
+# and double, with each of its samplings. Tests started together on an empty cache each
+# compiled them, since PoCL does not hold back a second build of what it is building. Two
 # builds at a time, one per core.
 #   kernel_cache.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
