@@ -7,10 +7,13 @@
 # whole. Every render's status is checked and no row set compared is empty.
 . "$(dirname "$0")/lib.sh"
 run=(render --quiet --profile bump --transmittance 0.05 --size 16x16 --seed 4)
-# About 0.7 s here: the run is still going when its first checkpoint (after 0.1 s of
-# rendering) is seen, polled every 0.1 s, and the signal sent.
-samples=200000
-long=("${run[@]}" --samples $samples --snapshots pow2) # 9 snapshots, most taken after a resume
+# 40 rounds of one chunk (1024 samples), each followed, in checkpointed runs, by a pause of
+# 0.05 s (the test hook TRACKLAB_TEST_ROUND_PAUSE): some 2 s in all, so the run is still
+# going when its first checkpoint (after 0.1 s) is seen, polled every 0.1 s, and the signal
+# sent; runs without checkpoints take a fraction of a second.
+samples=40000
+long=("${run[@]}" --samples $samples --batch 1 --snapshots pow2) # 7 snapshots, most taken after a resume
+export TRACKLAB_TEST_ROUND_PAUSE=0.05
 
 # same_rows A B: both CSVs have data rows (more than the header), and the same ones.
 same_rows() {

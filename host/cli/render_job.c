@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 void render_job_plan(const struct render_job *job)
@@ -92,9 +93,26 @@ static void write_checkpoint(struct checkpointing *c, const struct run_state *st
             c->kept ? "the previous one is kept" : "none is written yet; the run goes on");
 }
 
+/* Test hook (tests/checkpoint_resume.sh): TRACKLAB_TEST_ROUND_PAUSE=SECONDS sleeps after
+ * every round of a checkpointed run, so that a run of few samples lasts long enough to be
+ * stopped midway, without taking the machine's time a long run would. */
+static void round_pause_for_tests(void)
+{
+    static double pause = -1.0;
+    if (pause < 0.0) {
+        const char *seconds = getenv("TRACKLAB_TEST_ROUND_PAUSE");
+        pause = seconds ? atof(seconds) : 0.0;
+    }
+    if (pause > 0.0) {
+        struct timespec t = {(time_t)pause, (long)(1e9 * (pause - (double)(time_t)pause))};
+        nanosleep(&t, NULL);
+    }
+}
+
 static int after_round(void *data, const struct run_state *state)
 {
     struct checkpointing *c = data;
+    round_pause_for_tests();
     double now = monotonic_seconds();
     if (stop_signal || now - c->last >= c->job->checkpoint_every) {
         write_checkpoint(c, state, stop_signal != 0);
