@@ -72,9 +72,16 @@ if [ -n "$python" ] && [ -x "$python" ]; then
     else
         fail "the moved install's plot: $(tail -n 3 "$work/plot.log")"
     fi
+    # The composer found from the moved prefix is what is tested, not its drawing: this
+    # python3 composes figure 1 alone, small, in PNG (the whole set at the default dpi
+    # with its PDFs took most of this test's time).
+    mkdir -p "$work/figure-shim"
+    printf '#!/bin/sh\nexec "%s" "$@" --figures 1 --dpi 12 --formats png\n' "$python" \
+        >"$work/figure-shim/python3"
+    chmod +x "$work/figure-shim/python3"
     if "$tracklab" figure --quiet --out set --size 4x3 --samples 64 --plots no &&
-        env -u TRACKLAB_PYTHON PATH="$work/shim" "$tracklab" figure --quiet --out set \
-            --compose-only >"$work/figure.log" 2>&1 && [ -s set/figure1.pdf ]; then
+        env -u TRACKLAB_PYTHON PATH="$work/figure-shim" "$tracklab" figure --quiet --out set \
+            --compose-only >"$work/figure.log" 2>&1 && [ -s set/figure1.png ]; then
         pass
     else
         fail "the moved install's figure --compose-only: $(tail -n 3 "$work/figure.log")"
