@@ -29,9 +29,10 @@ expect_status 2 "cannot run in float precision" -- figure --out refused --precis
 expect_status 2 "unknown estimator" -- figure --out refused --estimators delta,nope
 
 # --compose-only composes from the planes there (needs the project's Python), here at a
-# small dpi and in PNG alone (appended by a wrapper: the drawing is not what is tested).
+# small dpi, in PNG alone and figures 1 and 4 alone (appended by a wrapper: the drawing is
+# not what is tested).
 if [ -n "$python" ] && [ -x "$python" ] && "$python" -c 'import tracklab.figures' 2>/dev/null; then
-    printf '#!/bin/sh\nexec "%s" "$@" --dpi 12 --formats png\n' "$python" >small-python
+    printf '#!/bin/sh\nexec "%s" "$@" --dpi 12 --formats png --figures 1,4\n' "$python" >small-python
     chmod +x small-python
     if TRACKLAB_PYTHON=$WORK/small-python "$TRACKLAB" figure --quiet --out set --compose-only \
         --preview set/preview.png && [ -s set/figure1.png ] && [ -s set/figure4.png ] &&
