@@ -162,18 +162,30 @@ find_path(BOOST_INCLUDE_DIR boost/version.hpp REQUIRED DOC "OpenVDB's headers ne
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)
 find_library(TBB_LIBRARY tbb REQUIRED)
 find_library(IMATH_LIBRARY Imath REQUIRED)
+# The two C++ units take half of an unoptimised build's time and depend on nothing of the
+# estimators: TRACKLAB_PREBUILT_VDB_OBJECTS names their objects as built from the same
+# sources by another build, to be linked instead of compiled again (the copy of the tree
+# that tests/figure_toy_estimator.sh builds with two more estimators).
+set(TRACKLAB_PREBUILT_VDB_OBJECTS "" CACHE STRING
+    "Objects of host/volume/*_file.cpp from a build of the same sources (a list), or empty")
+if(TRACKLAB_PREBUILT_VDB_OBJECTS)
+  set(VDB_FILE_OBJECTS ${TRACKLAB_PREBUILT_VDB_OBJECTS})
+else()
+  add_library(tracklab_vdb_files OBJECT host/volume/nanovdb_file.cpp host/volume/openvdb_file.cpp)
+  target_include_directories(tracklab_vdb_files SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR}
+                                                               ${NANOVDB_INCLUDE_DIR} ${BOOST_INCLUDE_DIR})
+  target_link_libraries(tracklab_vdb_files PRIVATE tracklab_core)
+  set(VDB_FILE_OBJECTS $<TARGET_OBJECTS:tracklab_vdb_files>)
+endif()
 add_library(tracklab_volume STATIC
   host/volume/builtin_volumes.c
   host/volume/majorant_grid.c
-  host/volume/nanovdb_file.cpp
-  host/volume/openvdb_file.cpp
   host/volume/vdb_layout.c
   host/volume/volume.c
   host/volume/volume_ray.c
   host/volume/volume_source.c
-  host/volume/volume_view.c)
-target_include_directories(tracklab_volume SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR} ${NANOVDB_INCLUDE_DIR}
-                                                          ${BOOST_INCLUDE_DIR})
+  host/volume/volume_view.c
+  ${VDB_FILE_OBJECTS})
 target_link_libraries(tracklab_volume PUBLIC tracklab_core PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY}
                                                                    ${IMATH_LIBRARY})
 
@@ -210,6 +222,9 @@ target_compile_definitions(tracklab_cli PRIVATE TRACKLAB_DEFAULT_PYTHON="${TRACK
 add_executable(tracklab host/cli/main.c)
 target_link_libraries(tracklab PRIVATE tracklab_cli)
 set_target_properties(tracklab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(TRACKLAB_PREBUILT_VDB_OBJECTS) # objects alone do not tell CMake to link the C++ runtime
+  set_target_properties(tracklab PROPERTIES LINKER_LANGUAGE CXX)
+endif()
 
 # The manual page comes from the option table (tracklab help --man), so it cannot drift.
 add_custom_command(

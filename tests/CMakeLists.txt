@@ -128,8 +128,14 @@ tracklab_script_test(figure_compose figure_compose.sh ${TRACKLAB_PYTHON})
 set_tests_properties(figure_compose PROPERTIES SKIP_RETURN_CODE 77)
 tracklab_script_test(figure_volume figure_volume.sh ${TRACKLAB_PYTHON})
 set_tests_properties(figure_volume PROPERTIES SKIP_RETURN_CODE 77)
+# The copy links this build's OpenVDB units where they are plain objects (a sanitized or
+# fuzzing build's need their runtime), joined by '|': TRACKLAB_PREBUILT_VDB_OBJECTS.
+set(TOY_VDB_OBJECTS "")
+if(TARGET tracklab_vdb_files AND NOT TRACKLAB_SANITIZE AND NOT TRACKLAB_FUZZ)
+  set(TOY_VDB_OBJECTS "$<JOIN:$<TARGET_OBJECTS:tracklab_vdb_files>,|>")
+endif()
 tracklab_script_test(figure_toy_estimator figure_toy_estimator.sh ${TRACKLAB_PYTHON}
-                     ${CMAKE_SOURCE_DIR})
+                     ${CMAKE_SOURCE_DIR} ${TOY_VDB_OBJECTS})
 set_tests_properties(figure_toy_estimator PROPERTIES SKIP_RETURN_CODE 77)
 set(PYTHON_GUARD
     "[ -x \"$0\" ] || { echo \"no Python at $0: skipped\"; [ -z \"$CI\" ] || exit 1; exit 77; }; exec \"$0\" \"$@\"")

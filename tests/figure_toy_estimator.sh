@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Adding an estimator is one file and one line: in a copy of the source tree,
-#   figure_toy_estimator.sh TRACKLAB PYTHON SOURCE_DIR
+#   figure_toy_estimator.sh TRACKLAB PYTHON SOURCE_DIR [VDB_OBJECTS]
 # adds two toy estimators (kernels/estimators/toy_*.h, made from delta.h, and a line each in
 # list.h), one declared unbiased and one biased, builds, and checks that tracklab
 # estimators (and --json) lists them, that they render, that ctest has their per-estimator
@@ -10,6 +10,7 @@
 . "$(dirname "$0")/lib.sh"
 PYTHON=${1:-}
 SOURCE=${2:-}
+VDB_OBJECTS=${3:-} # the suite's own build of the OpenVDB units, '|'-separated, or none
 cd "$WORK" || exit 1
 if [ -z "$SOURCE" ] || [ ! -f "$SOURCE/kernels/estimators/list.h" ]; then
     echo "figure_toy_estimator: no source tree at '$SOURCE'" >&2
@@ -32,9 +33,13 @@ sed -i 's/\.unbiased = 0,/.unbiased = 1,/' src/kernels/estimators/toy_unbiased.h
 printf 'TL_ESTIMATOR(101, toy_biased)\nTL_ESTIMATOR(102, toy_unbiased)\n' \
     >>src/kernels/estimators/list.h
 
-# Unoptimised (the property is what is built, not its speed): half the compile time.
+# Unoptimised (the property is what is built, not its speed): half the compile time; the
+# OpenVDB units, which do not depend on the estimators, linked from the suite's build where
+# it gives them: the other half.
 if cmake -S src -B src/build -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG=-O0 \
-    -DCMAKE_CXX_FLAGS_DEBUG=-O0 ${PYTHON:+-DTRACKLAB_PYTHON="$PYTHON"} >build.log 2>&1 && cmake --build src/build --parallel 2 --target tracklab >>build.log 2>&1; then
+    -DCMAKE_CXX_FLAGS_DEBUG=-O0 ${PYTHON:+-DTRACKLAB_PYTHON="$PYTHON"} \
+    ${VDB_OBJECTS:+-DTRACKLAB_PREBUILT_VDB_OBJECTS="${VDB_OBJECTS//|/;}"} >build.log 2>&1 &&
+    cmake --build src/build --parallel 2 --target tracklab >>build.log 2>&1; then
     pass
 else
     fail "building the copy with the toys failed: $(tail -n 20 build.log)"
