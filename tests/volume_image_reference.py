@@ -197,7 +197,8 @@ def majorant_cells_of(grid, cells, scale):
             slabs.append(np.take(top, range(first, last + 1), axis=a).max(axis=a))
         top = np.stack(slabs, axis=a)
     w = [hat_weights(edges[a], dense.shape[a]) / np.diff(edges[a])[:, None] for a in range(3)]
-    mean = np.einsum("xi,yj,zk,ijk->xyz", w[0], w[1], w[2], dense)
+    # One axis at a time (optimize): the contraction as written is cells^3 x voxels^3 terms.
+    mean = np.einsum("xi,yj,zk,ijk->xyz", w[0], w[1], w[2], dense, optimize=True)
     return top, mean, edges, n
 
 

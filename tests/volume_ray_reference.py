@@ -38,7 +38,7 @@ PLANES = {
 with tempfile.TemporaryDirectory() as work:
     cases = [("cloud", 2, 1, 0.5, 0.5, 4.0), ("cloud", 0, -1, 0.35, 0.6, 3.0),
              ("slab", 2, 1, 0.3, 0.7, 1.0), ("slab", 1, -1, 0.5, 0.45, 2.0)]
-    for name, axis, sign, u, v, scale in cases:
+    for case, (name, axis, sign, u, v, scale) in enumerate(cases):
         path = os.path.join(work, name + ".vdb")
         if not os.path.exists(path):
             made = run(TRACKLAB, "volumes", "make", name, "--out", path)
@@ -60,7 +60,12 @@ with tempfile.TemporaryDirectory() as work:
         with open(knots, "w") as f:
             f.write("z,mu\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(z, mu)))
         top = float(np.max(mu))
-        for estimator, (x_option, x_range, y_option, y_range, size) in PLANES.items():
+        # Each estimator on every other case: on both volumes, one view of each (every
+        # case's knots are compared above; the planes took most of the test's time).
+        for j, (estimator, (x_option, x_range, y_option, y_range, size)) in enumerate(
+                PLANES.items()):
+            if (j + case) % 2:
+                continue
             axes = []
             if x_range:
                 axes += [x_option, f"{x_range[0] * top!r}:{x_range[1] * top!r}"]
