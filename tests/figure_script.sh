@@ -22,10 +22,11 @@ fi
 export POCL_CACHE_DIR=${POCL_CACHE_DIR:-$WORK/pocl}
 mkdir -p "$POCL_CACHE_DIR"
 
-# The figure set, rendered by the real program (small and fast), shared by the tests.
+# The figure set, rendered by the real program (small and fast: what the figures are tested
+# for does not depend on the samples), shared by the tests.
 SET="$WORK/data"
 if "$PYTHON" -c 'import sys; sys.path.insert(0, sys.argv[1]); import testlib
-print(testlib.make_figure_set(sys.argv[2], sys.argv[3], size="16x12", samples=1024))' \
+print(testlib.make_figure_set(sys.argv[2], sys.argv[3], size="16x12", samples=256))' \
     "$ROOT/tests/python" "$TRACKLAB" "$SET" >"$WORK/set.log" 2>&1; then
     pass
     echo "figure_script: figure set from $(tail -n 1 "$WORK/set.log")"

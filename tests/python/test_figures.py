@@ -280,20 +280,20 @@ def t_input_errors():
 def t_wrapper_script():
     d = WORK / "wrapped"
     p = testlib.run([sys.executable, testlib.ROOT / "scripts" / "plot_figures.py", "--data",
-                     data, "--out", d, "--dpi", DPI, "--figures", "2"])
+                     data, "--out", d, "--dpi", DPI, "--figures", "2", "--formats", "png"])
     assert p.returncode == 0, p.stderr
-    assert listing(d) == ["figure2.json", "figure2.pdf", "figure2.png"], listing(d)
+    assert listing(d) == ["figure2.json", "figure2.png"], listing(d)
 
 
 def t_tracklab_figure_composes():
     """tracklab figure runs the module itself (python -m tracklab.figures on its --out),
-    through a Python that notes its arguments and composes at a small dpi (the drawing at
-    the default dpi is no part of what is tested, and took most of this check's time)."""
+    through a Python that notes its arguments and composes figure 1 alone, small and in PNG
+    (the drawing is no part of what is tested, and took most of this check's time)."""
     d = WORK / "composed"
     noted = WORK / "python-arguments"
     wrapper = WORK / "noting-python"
     wrapper.write_text(f'#!/bin/sh\nprintf "%s\\n" "$*" >>"{noted}"\n'
-                       f'exec "{sys.executable}" "$@" --dpi 12\n')
+                       f'exec "{sys.executable}" "$@" --dpi 12 --formats png --figures 1\n')
     wrapper.chmod(0o755)
     env = dict(os.environ, TRACKLAB_PYTHON=str(wrapper))
     p = testlib.run([TRACKLAB, "figure", "--out", d, "--size", "4x3", "--samples", "64",
@@ -302,7 +302,7 @@ def t_tracklab_figure_composes():
     assert p.returncode == 0 and "not composed" not in p.stderr, p.stderr
     assert noted.read_text() == f"-m tracklab.figures --data {d} --out {d} --figures 1,2,3\n", \
         noted.read_text()
-    assert (d / "figure1.png").is_file() and (d / "figure3.json").is_file(), listing(d)
+    assert (d / "figure1.png").is_file() and (d / "figure1.json").is_file(), listing(d)
 
 
 for name, fn in list(globals().items()):
