@@ -52,6 +52,8 @@ tracklab_script_test(cli_errors cli_errors.sh)
 tracklab_script_test(profile_reader profile_reader.sh)
 tracklab_script_test(output_safety output_safety.sh)
 tracklab_script_test(precision_limits precision_limits.sh $<TARGET_FILE:check_plane>)
+tracklab_script_test(check_plane_tiles check_plane_tiles.sh $<TARGET_FILE:check_plane>
+                     ${REFERENCE_DIR})
 tracklab_script_test(interruption interruption.sh)
 tracklab_script_test(checkpoint_resume checkpoint_resume.sh)
 tracklab_script_test(split_merge split_merge.sh $<TARGET_FILE:test_exr_matches_csv>)

@@ -4,6 +4,8 @@
  *
  * usage: check_plane [--analytic-tolerance REL] MEASURED.csv [REFERENCE.csv]
  *
+ * MEASURED may be a tile of the reference's plane (render --tile): its configurations are
+ * compared with the reference's rows of the same ix and iy.
  * - analytic columns (parameters, ref_*, flags): relative tolerance 1e-9 by default;
  * - cost (lookups per sample), for every estimator: within 5 sd of ref_cost, the sd from the
  *   file's ref_cost_variance (the estimator's own count variance, or its bound for walks
@@ -77,6 +79,41 @@ static void check_analytic(const struct csv_table *m, int mrow, const struct csv
     }
 }
 
+/* The row of the reference with the configuration (ix, iy), looked for at guess first. */
+static int find_configuration(const struct csv_table *r, int rx, int ry, double ix, double iy,
+                              int guess)
+{
+    if (guess < r->rows && csv_value(r, guess, rx) == ix && csv_value(r, guess, ry) == iy)
+        return guess;
+    for (int k = 0; k < r->rows; k++)
+        if (csv_value(r, k, rx) == ix && csv_value(r, k, ry) == iy)
+            return k;
+    return -1;
+}
+
+/* The reference row of each measured configuration, rows of them from row first on: the
+ * same row for a whole plane, the reference's row of the same ix and iy for a tile of it
+ * (the `tile` metadata). NULL (with a failed check) where one has none. */
+static int *match_reference_rows(const struct csv_table *m, int first, int rows,
+                                 const struct csv_table *r)
+{
+    int mx = csv_table_find(m, "ix"), my = csv_table_find(m, "iy");
+    int rx = csv_table_find(r, "ix"), ry = csv_table_find(r, "iy");
+    CHECK(mx >= 0 && my >= 0 && rx >= 0 && ry >= 0, "no ix and iy columns to match rows by");
+    int *match = mx >= 0 && my >= 0 && rx >= 0 && ry >= 0 ? malloc((size_t)rows * sizeof *match)
+                                                           : NULL;
+    for (int row = 0; match && row < rows; row++) {
+        double ix = csv_value(m, first + row, mx), iy = csv_value(m, first + row, my);
+        match[row] = find_configuration(r, rx, ry, ix, iy, row);
+        CHECK(match[row] >= 0, "configuration (%g, %g) is not in the reference", ix, iy);
+        if (match[row] < 0) {
+            free(match);
+            match = NULL;
+        }
+    }
+    return match;
+}
+
 struct stats {
     int normal_means, z2_count, rounding_dominated, heavy, heavy_untested, normal_variances,
         cost_checked, exact;
@@ -106,16 +143,24 @@ int main(int argc, char **argv)
     if (!estimator || !sampling || !t_text)
         return check_summary();
     int rows = has_reference ? r.rows : m.rows;
+    const char *tile = csv_table_meta(&m, "tile");
+    int x0, x1, y0, y1;
+    if (has_reference && tile && sscanf(tile, "%d:%d,%d:%d", &x0, &x1, &y0, &y1) == 4)
+        rows = (x1 - x0) * (y1 - y0);
     CHECK(m.rows >= rows && rows > 0, "%d measured rows, %d reference rows", m.rows, rows);
     if (!(m.rows >= rows && rows > 0))
         return check_summary();
     int first = m.rows - rows; /* snapshots come first: the final rows are the last */
+    int *reference_row = has_reference ? match_reference_rows(&m, first, rows, &r) : NULL;
+    if (has_reference && !reference_row)
+        return check_summary();
     CHECK(csv_table_find(&m, "ref_cost_variance") >= 0, "the CSV lacks ref_cost_variance");
 
     int heavy_total = 0;
     for (int row = 0; row < rows; row++) {
-        double relsd = has_reference ? value(&r, row, "ref_relsd_variance") : NAN;
-        double skew = has_reference ? value(&r, row, "ref_skew_mean") : NAN;
+        int rr = has_reference ? reference_row[row] : row;
+        double relsd = has_reference ? value(&r, rr, "ref_relsd_variance") : NAN;
+        double skew = has_reference ? value(&r, rr, "ref_skew_mean") : NAN;
         /* Without a closed-form fourth moment (NaN), the measured moments decide, so any
          * such row may be counted heavy. */
         heavy_total += has_reference &&
@@ -127,16 +172,17 @@ int main(int argc, char **argv)
 
     struct stats s = {0};
     for (int row = 0; row < rows; row++) {
+        int rr = has_reference ? reference_row[row] : row;
         int mr = first + row;
         if (has_reference)
-            check_analytic(&m, mr, &r, row);
+            check_analytic(&m, mr, &r, rr);
         double n = value(&m, mr, "samples"), mean = value(&m, mr, "mean");
-        double expected = has_reference ? value(&r, row, "ref_mean") : value(&m, mr, "ref_mean");
+        double expected = has_reference ? value(&r, rr, "ref_mean") : value(&m, mr, "ref_mean");
         /* Without reference planes, the program's own closed-form variance where it has one
          * (it sets the scale of the z-scores; its agreement with the sample variance is
          * checked below). */
         double ref_var =
-            has_reference ? value(&r, row, "ref_variance") : value(&m, mr, "ref_variance");
+            has_reference ? value(&r, rr, "ref_variance") : value(&m, mr, "ref_variance");
         double measured_var = value(&m, mr, "variance");
         double cost = value(&m, mr, "cost"), ref_cost = value(&m, mr, "ref_cost");
         if (ref_cost == 0.0 && ref_var == 0.0) {
@@ -180,9 +226,9 @@ int main(int argc, char **argv)
 
         double v = isfinite(ref_var) ? ref_var : measured_var;
         int normal;
-        if (has_reference && !isnan(value(&r, row, "ref_relsd_variance")))
-            normal = value(&r, row, "ref_relsd_variance") < NORMAL_RELSD &&
-                     fabs(value(&r, row, "ref_skew_mean")) < NORMAL_SKEWNESS;
+        if (has_reference && !isnan(value(&r, rr, "ref_relsd_variance")))
+            normal = value(&r, rr, "ref_relsd_variance") < NORMAL_RELSD &&
+                     fabs(value(&r, rr, "ref_skew_mean")) < NORMAL_SKEWNESS;
         else {
             /* The measured moments can look normal where the tail has not been sampled (the
              * heavy-tail trap): with a closed-form variance, they must also agree with it. */
@@ -222,9 +268,9 @@ int main(int argc, char **argv)
         } else {
             s.heavy_untested++;
         }
-        if (has_reference && value(&r, row, "ref_relsd_variance") < NORMAL_RELSD &&
-            fabs(value(&r, row, "ref_skew_variance")) < NORMAL_SKEWNESS && ref_var > 0.0) {
-            double relsd = value(&r, row, "ref_relsd_variance");
+        if (has_reference && value(&r, rr, "ref_relsd_variance") < NORMAL_RELSD &&
+            fabs(value(&r, rr, "ref_skew_variance")) < NORMAL_SKEWNESS && ref_var > 0.0) {
+            double relsd = value(&r, rr, "ref_relsd_variance");
             double dev = (measured_var - ref_var) / (relsd * ref_var);
             s.normal_variances++;
             s.worst_variance = fmax(s.worst_variance, fabs(dev));
@@ -243,6 +289,7 @@ int main(int argc, char **argv)
            estimator, rows, s.normal_means, s.worst_z, z2_mean, s.z2_count, z2_limit,
            s.rounding_dominated, s.heavy, s.worst_heavy_z, heavy_limit, s.heavy_untested,
            s.normal_variances, s.worst_variance, s.cost_checked, s.worst_cost, s.exact);
+    free(reference_row);
     csv_table_free(&m);
     if (has_reference)
         csv_table_free(&r);

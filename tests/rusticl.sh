@@ -23,6 +23,16 @@ fi
 "$TRACKLAB" devices | grep -A1 "llvmpipe" | grep -q "1 lane .*float-float sums (no fp64)" &&
     pass || fail "variant: $("$TRACKLAB" devices | grep -A1 llvmpipe)"
 
+# band REFERENCE: a tile of the last four rows across the reference's plane (the smallest
+# controls, where means are close to normal at T = 0.05), or the whole of a one-row plane:
+# a quarter of the two-axis planes' configurations, and of their time on this one-lane
+# device (tests/check_plane.c compares a tile with the reference's rows).
+band() {
+    local width height
+    read -r width height < <(csv_meta "$1" render | sed -n 's/.*--size \([0-9]*\)x\([0-9]*\).*/\1 \2/p')
+    [ "$height" -gt 4 ] && echo "--tile 0:$width,$((height - 4)):$height"
+}
+
 # Every estimator with reference planes, against its closed forms on the bump at T = 0.05.
 # llvmpipe stops a work-item's loops after 65535 iterations in all; tracklab measures that
 # cap and runs chunks in pieces that stay within it (the jackknife's 16-step plane needs
@@ -30,8 +40,9 @@ fi
 for dir in "$references"/*/; do
     estimator=$(basename "$dir")
     reference=$dir/bump_T05.csv
+    # shellcheck disable=SC2046 # the tile option is two words
     if render_like_reference "$reference" "$WORK/plane.csv" "$estimator" bump 0.05 \
-        --device "$device" && grep -q "float-float sums" "$WORK/plane.csv" &&
+        --device "$device" $(band "$reference") && grep -q "float-float sums" "$WORK/plane.csv" &&
         "$check_plane" "$WORK/plane.csv" "$reference" >"$WORK/log" 2>&1; then
         pass
     else
@@ -49,8 +60,10 @@ status=$?
 
 # A CSV profile (the bump sampled at 20001 knots) against the built-in bump's closed forms.
 write_bump_csv "$WORK/bump.csv"
+# shellcheck disable=SC2046
 if render_like_reference "$references/rrt/bump_T25.csv" "$WORK/plane.csv" rrt "$WORK/bump.csv" \
-    0.25 --device "$device" && "$check_plane" --analytic-tolerance 1e-4 "$WORK/plane.csv" \
+    0.25 --device "$device" $(band "$references/rrt/bump_T25.csv") &&
+    "$check_plane" --analytic-tolerance 1e-4 "$WORK/plane.csv" \
     "$references/rrt/bump_T25.csv" >"$WORK/log" 2>&1; then
     pass
 else
