@@ -10,11 +10,7 @@
 #ifdef TL_TEST_BROKEN_KERNEL
 #error "a broken kernel, as the test hook TRACKLAB_TEST_BROKEN_KERNEL asked"
 #endif
-#include "tl_ceiling.h"
-#include "tl_estimators.h"
-
-#define TL_DRIVER_NAME TL_ESTIMATOR_NAME
-#include "tl_driver.h"
+#include "tl_common.h"
 
 /* The rounds a loop of `trips` rounds runs. Where a driver caps a work-item's loop
  * iterations, every loop after the cap is cut short, so such a loop run last comes up short
@@ -34,6 +30,15 @@ __kernel void tl_loop_probe(__global tl_u32 *io)
 {
     io[0] = tl_loops_run(io[0]);
 }
+
+/* Built with -DTL_LOOP_PROBE_ONLY, the program is the probe alone: one small program per
+ * device, where in every estimator's own program PoCL compiled the probe once more. */
+#ifndef TL_LOOP_PROBE_ONLY
+#include "tl_ceiling.h"
+#include "tl_estimators.h"
+
+#define TL_DRIVER_NAME TL_ESTIMATOR_NAME
+#include "tl_driver.h"
 
 /* Argument order: TL_ARG_* in tl_common.h. */
 __kernel void tl_estimate(__global const tl_config *configs, __global const tl_real *profile_data,
@@ -130,3 +135,5 @@ __kernel void tl_accumulate_check(__global const tl_real *weights, tl_u32 count,
     }
     tl_lane_totals_write(&totals, out);
 }
+
+#endif /* TL_LOOP_PROBE_ONLY */

@@ -61,10 +61,14 @@ static void build_kernel(struct device_runner *r, int use_double,
 }
 
 /* Measures whether the driver caps a work-item's loop iterations (llvmpipe does, at 65535,
- * counting every loop of the work-item): no device query says so. */
-static tl_u32 measure_loop_cap(const struct device_runner *r, cl_program program)
+ * counting every loop of the work-item): no device query says so. The probe is a program of
+ * its own, with the same options on every run, so compiled once into the driver's cache
+ * (float-float sums: its types then need no fp64). */
+static tl_u32 measure_loop_cap(const struct device_runner *r)
 {
     enum { TRIPS = 1 << 20 };
+    cl_program program = cl_build(&r->session, &r->target,
+                                  "-cl-std=CL1.2 -DTL_LOOP_PROBE_ONLY -DTL_ACCUMULATE=1");
     cl_int status;
     cl_kernel kernel = clCreateKernel(program, "tl_loop_probe", &status);
     CL_CHECK(status);
@@ -77,6 +81,7 @@ static tl_u32 measure_loop_cap(const struct device_runner *r, cl_program program
                                  NULL));
     clReleaseMemObject(io);
     clReleaseKernel(kernel);
+    clReleaseProgram(program);
     return rounds < trips ? rounds : 0u;
 }
 
@@ -115,7 +120,7 @@ void device_runner_open(struct device_runner *r, const struct cl_target *target,
             continue;
         build_kernel(r, d, request);
         if (!measured++)
-            r->loop_cap = measure_loop_cap(r, r->kernels[d].program);
+            r->loop_cap = measure_loop_cap(r);
     }
     r->loop_budget = loop_budget(r->loop_cap, classes[0].knot_count > classes[1].knot_count
                                                   ? classes[0].knot_count
