@@ -100,8 +100,8 @@ static int *match_reference_rows(const struct csv_table *m, int first, int rows,
     int mx = csv_table_find(m, "ix"), my = csv_table_find(m, "iy");
     int rx = csv_table_find(r, "ix"), ry = csv_table_find(r, "iy");
     CHECK(mx >= 0 && my >= 0 && rx >= 0 && ry >= 0, "no ix and iy columns to match rows by");
-    int *match = mx >= 0 && my >= 0 && rx >= 0 && ry >= 0 ? malloc((size_t)rows * sizeof *match)
-                                                           : NULL;
+    int *match =
+        mx >= 0 && my >= 0 && rx >= 0 && ry >= 0 ? malloc((size_t)rows * sizeof *match) : NULL;
     for (int row = 0; match && row < rows; row++) {
         double ix = csv_value(m, first + row, mx), iy = csv_value(m, first + row, my);
         match[row] = find_configuration(r, rx, ry, ix, iy, row);

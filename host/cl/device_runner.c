@@ -67,8 +67,8 @@ static void build_kernel(struct device_runner *r, int use_double,
 static tl_u32 measure_loop_cap(const struct device_runner *r)
 {
     enum { TRIPS = 1 << 20 };
-    cl_program program = cl_build(&r->session, &r->target,
-                                  "-cl-std=CL1.2 -DTL_LOOP_PROBE_ONLY -DTL_ACCUMULATE=1");
+    cl_program program =
+        cl_build(&r->session, &r->target, "-cl-std=CL1.2 -DTL_LOOP_PROBE_ONLY -DTL_ACCUMULATE=1");
     cl_int status;
     cl_kernel kernel = clCreateKernel(program, "tl_loop_probe", &status);
     CL_CHECK(status);
