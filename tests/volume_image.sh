@@ -89,7 +89,6 @@ for bad in "--majorant-grid 1000|give 1 to 65 cells per axis" \
     "--control max|--control" \
     "--mubar 1:2|an image run fixes every parameter on every pixel" \
     "--steps 0.5 --estimator ray-marching|ray-marching's steps 0.5 is out of its range" \
-    "--partial x.tlp|--partial is not available for an image run" \
     "--transmittance 0.5|--transmittance is not available for an image run"; do
     # shellcheck disable=SC2086 # the options' words
     expect_status 2 "${bad#*|}" -- render --volume cloud --size 4x4 ${bad%%|*} --csv x.csv

@@ -308,13 +308,17 @@ int command_merge(int argc, char **argv)
                            text_quoted(parts[i].path), (unsigned long long)part_run.samples,
                            text_quoted(parts[0].path), (unsigned long long)run.samples);
         parts[i].tile = part_run.tile;
-        profile_free(&part_run.profile);
+        if (run.rays) /* an image run: the rays of every part's tile */
+            partial_take_rays(&run, &part_run, parts[i].path);
+        partial_run_free(&part_run);
     }
     qsort(parts, (size_t)count, sizeof *parts, by_tile_then_range);
     char gaps[1024];
     int per_tile =
         check_ranges(parts, count, args.value[OPT_ALLOW_GAPS] != NULL, gaps, sizeof gaps);
     run.tile = union_of(parts, count, per_tile);
+    if (run.rays && tile_size(&run.tile) == plane_size(&run.plane))
+        partial_check_image(&run, "merge: the parts");
     run.sample_begin = parts[0].partial.state.sample_begin;
     run.sample_end = parts[per_tile - 1].partial.state.next_sample;
 
@@ -371,6 +375,6 @@ int command_merge(int argc, char **argv)
     for (int i = 0; i < count; i++)
         partial_free(&parts[i].partial);
     free(parts);
-    profile_free(&run.profile);
+    partial_run_free(&run);
     return TL_EXIT_OK;
 }

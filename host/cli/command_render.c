@@ -56,7 +56,7 @@ int command_render(int argc, char **argv)
         return TL_EXIT_OK;
     static struct run_request request;
     struct run_defaults defaults = {"rrt", NULL, 0.25, 4096, 0, 0};
-    if (args.value[OPT_RESUME] && !args.value[OPT_PROFILE])
+    if (args.value[OPT_RESUME] && !args.value[OPT_PROFILE] && !args.value[OPT_VOLUME])
         run_request_resume(&request, &args, args.value[OPT_RESUME]);
     else
         run_request_build(&request, &args, &defaults);

@@ -121,7 +121,7 @@ static void resume_state(const struct render_job *job, const struct run_setup *s
     const struct run_definition *run = setup->run;
     struct run_definition recorded; /* checks every field of the file against its header */
     partial_run_definition(&p, job->resume, &recorded);
-    profile_free(&recorded.profile);
+    partial_run_free(&recorded);
     const char *why = partial_mismatch(&p, run);
     const char *name = text_quoted(job->resume);
     if (why)

@@ -294,12 +294,10 @@ static void set_image_params(struct run_definition *run, const struct parsed_arg
 /* render --volume without --ray: one ray per pixel of the view (--size, default 64x64). */
 static void build_image_run(struct run_request *r, const struct parsed_args *args)
 {
-    static const int plane_only[] = {OPT_TRANSMITTANCE, OPT_PARTIAL, OPT_CHECKPOINT, OPT_SNAPSHOTS};
-    for (size_t i = 0; i < sizeof plane_only / sizeof plane_only[0]; i++)
-        if (args->value[plane_only[i]])
-            tl_usage_error("%s is not available for an image run (render --volume without --ray) "
-                           "yet: drop it, or give --ray U,V for one ray's plane",
-                           option_name(plane_only[i]));
+    if (args->value[OPT_TRANSMITTANCE])
+        tl_usage_error("--transmittance is not available for an image run (render --volume "
+                       "without --ray): its rays keep the volume's values (scale them with "
+                       "--density-scale), or give --ray U,V for one ray's plane");
     struct run_definition *run = &r->run;
     int width = 64, height = 64;
     if (args->value[OPT_SIZE])
@@ -336,9 +334,19 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
     run->plane.x = (struct axis_range){0.0, 1.0};
     run->plane.y = (struct axis_range){1.0, 0.0};
     set_image_params(run, args, m);
-    snprintf(run->image_choice, sizeof run->image_choice,
-             "majorant grid %d, majorant scale %.17g, control %s", m->majorant_cells,
-             m->majorant_scale, m->control_kind);
+    struct image_source *source = &run->image;
+    snprintf(source->volume, sizeof source->volume, "%s", args->value[OPT_VOLUME]);
+    snprintf(source->view, sizeof source->view, "%s",
+             args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z");
+    source->density_scale = args->value[OPT_DENSITY_SCALE]
+                                ? parse_real("--density-scale", args->value[OPT_DENSITY_SCALE])
+                                : 1.0;
+    source->majorant_grid = m->majorant_cells;
+    source->majorant_scale = m->majorant_scale;
+    snprintf(source->control, sizeof source->control, "%s", m->control_kind);
+    source->empty_rays = m->empty;
+    source->digest = run_image_digest(m->rays, m->count);
+    run_image_choice(run);
     set_tile(run, args);
 }
 
@@ -438,9 +446,10 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
 
 void run_request_resume(struct run_request *r, const struct parsed_args *args, const char *path)
 {
-    static const int run_options[] = {OPT_ESTIMATOR, OPT_TRANSMITTANCE, OPT_SIZE,
-                                      OPT_SEED,      OPT_STREAM,        OPT_SAMPLING,
-                                      OPT_PRECISION, OPT_TILE,          OPT_SAMPLE_RANGE};
+    static const int run_options[] = {
+        OPT_ESTIMATOR, OPT_TRANSMITTANCE, OPT_SIZE,          OPT_SEED,           OPT_STREAM,
+        OPT_SAMPLING,  OPT_PRECISION,     OPT_TILE,          OPT_SAMPLE_RANGE,   OPT_VIEW,
+        OPT_RAY,       OPT_DENSITY_SCALE, OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL};
     const struct option_spec *table;
     int count = option_table(&table);
     for (int i = 0; i < count; i++) {
@@ -449,7 +458,8 @@ void run_request_resume(struct run_request *r, const struct parsed_args *args, c
             defining |= i == run_options[k];
         if (defining && args->value[i])
             tl_usage_error("--resume %s takes the run from the file: drop %s (or give --profile "
-                           "and the run's every option, which are then checked against it)",
+                           "or --volume and the run's every option, which are then checked "
+                           "against it)",
                            text_quoted(path), table[i].name);
     }
     output_plan_input("--resume", path);
@@ -461,6 +471,9 @@ void run_request_resume(struct run_request *r, const struct parsed_args *args, c
     struct run_definition *run = &r->run;
     partial_run_definition(&p, path, run);
     partial_free(&p);
+    /* An image run's rays, those of its tile, are the request's to free. */
+    r->image.rays = run->rays;
+    r->image.count = run->rays ? plane_size(&run->plane) : 0;
     enum precision_policy precision = run->precision;
     set_kernel_requests(r, args);
     run->precision = precision;

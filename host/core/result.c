@@ -114,9 +114,6 @@ int result_unmeasured(const struct result *r)
 static void add_image(struct metadata *md, const struct run_definition *run)
 {
     const struct plane *p = &run->plane;
-    int empty = 0;
-    for (int i = 0; i < plane_size(p); i++)
-        empty += !(run->rays[i].mu_max > 0.0);
     metadata_text(md, "medium", "image");
     metadata_text(md, "x_param", "u");
     metadata_real(md, "x_lo", p->x.lo);
@@ -126,7 +123,7 @@ static void add_image(struct metadata *md, const struct run_definition *run)
     metadata_real(md, "y_lo", p->y.lo);
     metadata_real(md, "y_hi", p->y.hi);
     metadata_integer(md, "y_integer", 0);
-    metadata_integer(md, "empty_rays", empty);
+    metadata_integer(md, "empty_rays", run->image.empty_rays); /* of the whole image */
     metadata_text(md, "image_choice", "%s", run->image_choice);
 }
 

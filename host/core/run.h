@@ -12,6 +12,18 @@
 
 #include <stdint.h>
 
+/* What defines an image run's medium beyond its rays, as its partial results record it: a
+ * merge or a resume rebuilds the run from them and refuses parts of another medium. */
+struct image_source {
+    char volume[256]; /* --volume as given (a path may differ between machines: not compared) */
+    char view[32];
+    double density_scale, majorant_scale;
+    int majorant_grid;
+    char control[8]; /* --control's kind (none where the estimator takes none) */
+    int empty_rays;  /* rays of zero density in the whole image, not only the tile */
+    uint64_t digest; /* run_image_digest of the whole image's rays */
+};
+
 struct run_definition {
     const struct estimator *estimator;
     double fixed[ESTIMATOR_MAX_PARAMS]; /* every parameter's value off the axes */
@@ -22,7 +34,8 @@ struct run_definition {
      * ix], and every parameter is fixed; a ray of zero depth is empty (T = 1, nothing to
      * run). NULL for a plane run, where every configuration sees `profile`. */
     struct profile *rays;
-    char image_choice[96]; /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
+    struct image_source image;
+    char image_choice[96];       /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
     double target_transmittance; /* 0 where the profile's own values are kept */
     unsigned sampling;
     enum precision_policy precision;
@@ -34,7 +47,7 @@ struct run_definition {
 
 /* One configuration, host side. */
 struct config_setup {
-    int index; /* in the whole plane: iy * width + ix */
+    int index;                        /* in the whole plane: iy * width + ix */
     struct estimator_context context; /* its medium */
     int empty;                        /* its ray meets no density: T = 1 exactly, not run */
     double params[ESTIMATOR_MAX_PARAMS];
@@ -52,7 +65,7 @@ struct config_setup {
 struct run_setup {
     const struct run_definition *run;
     struct estimator_context context; /* the run's profile (an image run's densest ray) */
-    int count; /* configurations of the tile, row by row */
+    int count;                        /* configurations of the tile, row by row */
     struct config_setup *configs;
     struct poisson_tables poisson;
     int double_count;
@@ -79,6 +92,15 @@ void run_setup_free(struct run_setup *setup);
 
 /* The transmittance exp(-int mu) of the run's profile. */
 double run_transmittance(const struct run_definition *run);
+
+/* FNV-1a of a ray's knots and majorant segments (boundaries, majorants, controls), and of
+ * an image's rays (count of them, row by row) through their digests: equal digests, the
+ * same medium. */
+uint64_t run_ray_digest(const struct profile *ray);
+uint64_t run_image_digest(const struct profile *rays, int count);
+
+/* Writes image_choice from the run's image source (its majorant grid, scale and control). */
+void run_image_choice(struct run_definition *run);
 
 /* The profile plane pixel `index` sees. */
 const struct profile *run_profile_at(const struct run_definition *run, int index);

@@ -87,6 +87,41 @@ static void get_record(const unsigned char *p, struct moments *m)
 
 /* ---- the header ---- */
 
+/* The doubles of a ray in the rays section: its knots, and its segments where it has any. */
+static uint64_t ray_values(uint64_t knots, uint64_t segments)
+{
+    return 2 * knots + (segments > 0 ? 3 * segments + 1 : 0);
+}
+
+static uint64_t rays_values(const struct run_definition *run, const struct run_setup *setup)
+{
+    uint64_t values = 0;
+    for (int i = 0; i < setup->count; i++) {
+        const struct profile *ray = run_profile_at(run, setup->configs[i].index);
+        values += ray_values((uint64_t)ray->knot_count, (uint64_t)ray->segment_count);
+    }
+    return values;
+}
+
+/* An image run's medium: what rebuilds it and what tells another apart (host/core/run.h). */
+static void write_image(struct json_writer *w, const struct run_definition *run,
+                        const struct run_setup *setup)
+{
+    const struct image_source *m = &run->image;
+    json_string(w, "medium", "image");
+    json_string(w, "volume", m->volume);
+    json_string(w, "view", m->view);
+    json_real(w, "density_scale", m->density_scale);
+    json_integer(w, "majorant_grid", m->majorant_grid);
+    json_real(w, "majorant_scale", m->majorant_scale);
+    json_string(w, "control", m->control);
+    json_integer(w, "empty_rays", m->empty_rays);
+    char digest[32];
+    snprintf(digest, sizeof digest, "%016llx", (unsigned long long)m->digest);
+    json_string(w, "rays_digest", digest);
+    json_integer(w, "ray_values", (int64_t)rays_values(run, setup));
+}
+
 static void write_header(FILE *f, const struct run_definition *run, const struct run_setup *setup,
                          const struct run_state *state, const struct metadata *metadata)
 {
@@ -95,7 +130,7 @@ static void write_header(FILE *f, const struct run_definition *run, const struct
     struct json_writer w;
     json_begin(&w, f);
     json_string(&w, "format", "tracklab partial result");
-    json_integer(&w, "version", PARTIAL_VERSION);
+    json_integer(&w, "version", run->rays ? PARTIAL_VERSION_IMAGE : PARTIAL_VERSION_PLANE);
     json_string(&w, "estimator", e->name);
     json_integer(&w, "estimator_id", estimator_id(e));
     json_string(&w, "sampling", estimator_sampling_name(e, run->sampling));
@@ -155,6 +190,8 @@ static void write_header(FILE *f, const struct run_definition *run, const struct
     json_integer(&w, "knot_count", p->kind == TL_PROFILE_TABLE ? p->knot_count : 0);
     json_integer(&w, "record_bytes", RECORD_BYTES);
     json_string(&w, "byte_order", "little");
+    if (run->rays)
+        write_image(&w, run, setup);
     json_string(&w, "made_by", TRACKLAB_VERSION);
     /* Provenance, flat (the header is one flat object): "meta.KEY". */
     for (int i = 0; i < metadata->count; i++) {
@@ -169,6 +206,32 @@ static void write_header(FILE *f, const struct run_definition *run, const struct
             json_real(&w, key, item->real);
     }
     json_end(&w);
+}
+
+static void put_doubles(struct bytes *b, const double *v, int count)
+{
+    for (int i = 0; i < count; i++)
+        put_f64(b, v[i]);
+}
+
+static void put_rays(struct bytes *b, const struct run_definition *run,
+                     const struct run_setup *setup)
+{
+    for (int i = 0; i < setup->count; i++) {
+        const struct profile *ray = run_profile_at(run, setup->configs[i].index);
+        put_u64(b, (uint64_t)ray->knot_count, 4);
+        put_u64(b, (uint64_t)ray->segment_count, 4);
+    }
+    for (int i = 0; i < setup->count; i++) {
+        const struct profile *ray = run_profile_at(run, setup->configs[i].index);
+        put_doubles(b, ray->knot_z, ray->knot_count);
+        put_doubles(b, ray->knot_g, ray->knot_count);
+        if (ray->segment_count == 0)
+            continue;
+        put_doubles(b, ray->segment_z, ray->segment_count + 1);
+        put_doubles(b, ray->segment_rate, ray->segment_count);
+        put_doubles(b, ray->segment_control, ray->segment_count);
+    }
 }
 
 int partial_write(const char *path, const struct run_definition *run, const struct run_setup *setup,
@@ -186,7 +249,7 @@ int partial_write(const char *path, const struct run_definition *run, const stru
     reserve(&b, 16 + header_length + 8);
     memcpy(b.data, MAGIC, 8);
     b.length = 8;
-    put_u64(&b, PARTIAL_VERSION, 4);
+    put_u64(&b, run->rays ? PARTIAL_VERSION_IMAGE : PARTIAL_VERSION_PLANE, 4);
     put_u64(&b, header_length, 4);
     reserve(&b, header_length + 8);
     memcpy(b.data + b.length, header, header_length);
@@ -211,6 +274,8 @@ int partial_write(const char *path, const struct run_definition *run, const stru
     for (int s = 0; s < state->snapshots_taken; s++)
         for (int i = 0; i < state->count; i++)
             put_record(&b, &state->snapshots[(size_t)s * (size_t)state->count + (size_t)i]);
+    if (run->rays)
+        put_rays(&b, run, setup);
     put_u64(&b, crc32(0L, b.data, (uInt)b.length), 4);
 
     FILE *f = fopen(path, "wb");
@@ -276,6 +341,7 @@ static int read_file(const char *path, unsigned char **data, size_t *length)
 /* The header's layout fields, each within what a run can make; the sizes they give. */
 struct layout {
     double count, knots, slots, tail, tail_chunk, begin, end, target;
+    double ray_values; /* an image run's (version 2); 0 for a plane run */
     const struct json_member *levels, *indices, *snapshots, *plan;
 };
 
@@ -312,11 +378,45 @@ static const char *read_layout(const struct partial *p, struct layout *l)
         return "its snapshot_plan is not sample counts";
     if (!(l->begin < l->end && l->end <= l->target))
         return "its sample range is empty or ends past the run's";
+    const struct json_member *medium = json_get(&p->header, "medium");
+    int image = medium && medium->kind == JSON_STRING && strcmp(medium->string, "image") == 0;
+    if (image != (p->image != 0))
+        return p->image ? "it is of format version 2 but its medium is not \"image\""
+                        : "it is of format version 1 but names a medium (version 2's)";
+    l->ray_values = 0;
+    if (image && !whole(p, "ray_values", 4 * l->count, PARTIAL_MAX_RAY_VALUES, &l->ray_values))
+        return "its ray_values is missing or out of range (below 2 knots a ray?)";
     return NULL;
 }
 
-static void read_body(struct partial *out, const struct layout *l, const unsigned char *data,
-                      size_t at)
+/* The rays section: every ray's counts within bounds, adding up to ray_values. */
+static const char *read_rays(struct partial *out, const struct layout *l, const unsigned char *data,
+                             size_t at)
+{
+    size_t count = (size_t)out->count;
+    out->ray_knots = malloc(count * sizeof *out->ray_knots);
+    out->ray_segments = malloc(count * sizeof *out->ray_segments);
+    out->ray_values = malloc((size_t)l->ray_values * sizeof *out->ray_values);
+    if (!out->ray_knots || !out->ray_segments || !out->ray_values)
+        tl_runtime_error("out of memory for a partial result's rays");
+    uint64_t values = 0;
+    for (size_t i = 0; i < count; i++, at += 8) {
+        out->ray_knots[i] = (uint32_t)get_u64(data + at, 4);
+        out->ray_segments[i] = (uint32_t)get_u64(data + at + 4, 4);
+        if (out->ray_knots[i] < 2 || out->ray_knots[i] > PARTIAL_MAX_KNOTS ||
+            out->ray_segments[i] > PARTIAL_MAX_KNOTS)
+            return "a ray's knot or segment count is out of range";
+        values += ray_values(out->ray_knots[i], out->ray_segments[i]);
+    }
+    if (values != (uint64_t)l->ray_values)
+        return "its rays' knot and segment counts do not add up to its ray_values";
+    for (uint64_t v = 0; v < values; v++, at += 8)
+        out->ray_values[v] = get_f64(data + at);
+    return NULL;
+}
+
+static size_t read_body(struct partial *out, const struct layout *l, const unsigned char *data,
+                        size_t at)
 {
     int slots = (int)l->slots, tail = (int)l->tail, snapshots = l->snapshots->count;
     uint64_t *snapshot_at = malloc(((size_t)snapshots + 1) * sizeof *snapshot_at);
@@ -363,6 +463,7 @@ static void read_body(struct partial *out, const struct layout *l, const unsigne
     for (int s = 0; s < snapshots; s++)
         for (int i = 0; i < out->count; i++, at += RECORD_BYTES)
             get_record(data + at, &st->snapshots[(size_t)s * (size_t)out->count + (size_t)i]);
+    return at;
 }
 
 static int parse(const char *path, const unsigned char *data, size_t length, struct partial *out,
@@ -370,8 +471,10 @@ static int parse(const char *path, const unsigned char *data, size_t length, str
 {
     if (length < 24 || memcmp(data, MAGIC, 8) != 0)
         return fault(error, size, path, "not a tracklab partial result (no magic)");
-    if (get_u64(data + 8, 4) != PARTIAL_VERSION)
+    uint64_t version = get_u64(data + 8, 4);
+    if (version != PARTIAL_VERSION_PLANE && version != PARTIAL_VERSION_IMAGE)
         return fault(error, size, path, "made by another version of the format");
+    out->image = version == PARTIAL_VERSION_IMAGE;
     if ((uint32_t)get_u64(data + length - 4, 4) != (uint32_t)crc32(0L, data, (uInt)(length - 4)))
         return fault(error, size, path, "checksum mismatch (the file is damaged or truncated)");
     size_t header_length = get_u64(data + 12, 4);
@@ -390,14 +493,17 @@ static int parse(const char *path, const unsigned char *data, size_t length, str
     uint64_t at = (16 + header_length + 7) / 8 * 8;
     uint64_t need = at + (uint64_t)l.count * 8 + (uint64_t)l.knots * 16 +
                     (uint64_t)l.count * records * RECORD_BYTES + 4;
+    if (out->image)
+        need += (uint64_t)l.count * 8 + (uint64_t)l.ray_values * 8;
     if (need != length)
         return fault(error, size, path, "its length does not match its header (truncated?)");
     uint64_t first = (uint64_t)l.begin / TL_CHUNK_SAMPLES;
     uint64_t last = ((uint64_t)l.end + TL_CHUNK_SAMPLES - 1) / TL_CHUNK_SAMPLES;
     if (l.slots > block_capacity(first, last))
         return fault(error, size, path, "it has more block slots than its sample range makes");
-    read_body(out, &l, data, (size_t)at);
-    return 0;
+    at = read_body(out, &l, data, (size_t)at);
+    why = out->image ? read_rays(out, &l, data, (size_t)at) : NULL;
+    return why ? fault(error, size, path, why) : 0;
 }
 
 int partial_read(const char *path, struct partial *out, char *error, size_t size)
@@ -425,6 +531,9 @@ void partial_free(struct partial *p)
     free(p->flags);
     free(p->knot_z);
     free(p->knot_g);
+    free(p->ray_knots);
+    free(p->ray_segments);
+    free(p->ray_values);
     if (p->state.blocks)
         run_state_free(&p->state);
     memset(p, 0, sizeof *p);

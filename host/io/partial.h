@@ -5,7 +5,8 @@
  * A documented little-endian binary (README "Partial results"; python/tracklab/_partial.py
  * reads it with numpy):
  *   8 bytes   magic "\x89TLP\r\n\x1a\n"
- *   u32       format version (1)
+ *   u32       format version: 1 for a plane run, 2 for an image run (a view of a volume),
+ *             whose file adds its medium: the header's image fields and the rays section
  *   u32       H, the length of the JSON header
  *   H bytes   the header: one JSON object (run definition, block shape, snapshots,
  *             provenance; sample_end is what the part holds, sample_target and
@@ -16,6 +17,10 @@
  *     count x slot_count records                    the blocks, configuration-major
  *     count records                                 the tail (where has_tail)
  *     snapshot_count x count records                the snapshots
+ *   version 2: the rays the configurations see (ray_values f64 in all after the table):
+ *     count x (u32 K knots, u32 S segments)
+ *     count x (K x f64 z, K x f64 g, and where S > 0: S + 1 x f64 boundaries, S x f64
+ *              majorants, S x f64 controls)
  *   u32       CRC-32 (zlib's) of every byte before it
  * A record is 64 bytes: u64 count, lookups, nonfinite, truncated; f64 mean, m2, m3, m4. */
 #ifndef TL_IO_PARTIAL_H
@@ -27,9 +32,11 @@
 
 #include <stddef.h>
 
-#define PARTIAL_VERSION 1
+#define PARTIAL_VERSION_PLANE 1
+#define PARTIAL_VERSION_IMAGE 2
 #define PARTIAL_MAX_CONFIGURATIONS (16384.0 * 16384.0) /* the largest --size */
 #define PARTIAL_MAX_KNOTS 16777216.0                   /* 2^24 knots: 256 MiB of table */
+#define PARTIAL_MAX_RAY_VALUES 17179869184.0           /* 2^34 doubles: 128 GiB of rays */
 
 struct partial {
     struct json_object header;
@@ -41,6 +48,11 @@ struct partial {
     int snapshot_plan_count; /* the snapshots its run takes, taken or not */
     uint64_t snapshot_plan[JSON_MAX_ARRAY];
     struct run_state state; /* blocks, tail and snapshots; count = the part's configurations */
+    /* An image run's rays, as read (partial_run_definition checks and builds them): per
+     * configuration its knot and segment counts, and ray_values doubles in the file's order. */
+    int image;
+    uint32_t *ray_knots, *ray_segments;
+    double *ray_values;
 };
 
 /* Writes the run's state (and metadata, for provenance) to path exactly. Returns 0, or -1
@@ -54,8 +66,19 @@ int partial_read(const char *path, struct partial *out, char *error, size_t erro
 void partial_free(struct partial *p);
 
 /* The run a partial result belongs to, rebuilt from its header (profile from its knots or
- * built-in name); usage errors for a header this version cannot use. */
+ * built-in name; an image run's rays of its tile, in a plane's array, from its rays section:
+ * the other pixels' rays are left empty); usage errors for a header this version cannot use.
+ * Free with partial_run_free. */
 void partial_run_definition(const struct partial *p, const char *path, struct run_definition *run);
+void partial_run_free(struct run_definition *run);
+
+/* For a merge: moves the rays of a part's run (partial_run_definition of the part at path)
+ * into the run's; a usage error where a pixel's ray is there already and differs. */
+void partial_take_rays(struct run_definition *run, struct run_definition *part, const char *path);
+
+/* For a run whose every ray is there (a merge or a part of the whole image): a usage error
+ * unless they make the recorded medium (digest, empty rays, the densest ray the profile). */
+void partial_check_image(const struct run_definition *run, const char *what);
 
 /* Why the partial result does not belong to the run (NULL if it does): every field that
  * defines the numbers, except the sample counts and the tile, which the caller checks. */

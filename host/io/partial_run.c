@@ -4,8 +4,11 @@
 #include "core/fail.h"
 #include "core/text.h"
 
+#include "core/segments.h"
+
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *text_of(const struct partial *p, const char *key)
@@ -45,10 +48,15 @@ static void check_run(const struct partial *p, const char *name, const struct ru
     const struct plane *pl = &run->plane;
     const double max_side = 16384.0, samples_max = 281474976710656.0;
     if (!is_whole(number_of(p, "width"), 1, max_side) ||
-        !is_whole(number_of(p, "height"), 1, max_side) || pl->has_y != (e->y_param >= 0) ||
-        (!pl->has_y && pl->height != 1))
+        !is_whole(number_of(p, "height"), 1, max_side) ||
+        pl->has_y != (p->image || e->y_param >= 0) || (!pl->has_y && pl->height != 1))
         tl_usage_error("partial result %s: its plane size is not one %s can have", name, e->name);
-    for (int axis = 0; axis < 1 + pl->has_y; axis++) {
+    /* An image's axes are the view's u, 0 to 1, and v, 1 down to 0 (cli/run_request.c). */
+    if (p->image && !(pl->x.lo == 0.0 && pl->x.hi == 1.0 && pl->y.lo == 1.0 && pl->y.hi == 0.0))
+        tl_usage_error("partial result %s: its axes are not an image's u 0:1 and v 1:0 (damaged "
+                       "or crafted); render the part again",
+                       name);
+    for (int axis = 0; !p->image && axis < 1 + pl->has_y; axis++) {
         const struct estimator_param *param = &e->params[axis ? e->y_param : e->x_param];
         const struct axis_range *a = axis ? &pl->y : &pl->x;
         int pixels = axis ? pl->height : pl->width, integer = axis ? pl->y_integer : pl->x_integer;
@@ -67,7 +75,7 @@ static void check_run(const struct partial *p, const char *name, const struct ru
         tl_usage_error("partial result %s: it has %d parameter values, %s takes %d", name,
                        params ? params->count : 0, e->name, e->param_count);
     for (int i = 0; i < e->param_count; i++)
-        if (i != e->x_param && i != e->y_param &&
+        if ((p->image || (i != e->x_param && i != e->y_param)) &&
             !estimator_param_admits(&e->params[i], run->fixed[i]))
             tl_usage_error("partial result %s: its %s is not a value %s can run", name,
                            e->params[i].name, e->name);
@@ -192,6 +200,186 @@ static void check_snapshots(const struct partial *p, const char *name)
                            (unsigned long long)s->next_sample);
 }
 
+/* ---- an image run's medium ---- */
+
+static const char *const CONTROLS[] = {"none", "mean", "mid", "min"};
+
+/* The header's image fields, each as the command line would have taken it. */
+static void image_source_of(const struct partial *p, const char *name, struct run_definition *run)
+{
+    struct image_source *m = &run->image;
+    const struct estimator *e = run->estimator;
+    snprintf(m->volume, sizeof m->volume, "%s", text_of(p, "volume"));
+    snprintf(m->view, sizeof m->view, "%s", text_of(p, "view"));
+    if (!m->volume[0] || !m->view[0] || strlen(text_of(p, "view")) >= sizeof m->view ||
+        !text_is_clean_utf8(m->volume) || !text_is_clean_utf8(m->view))
+        tl_usage_error("partial result %s: its volume or view is missing or not a name", name);
+    m->density_scale = number_of(p, "density_scale");
+    if (!(isfinite(m->density_scale) && m->density_scale > 0.0))
+        tl_usage_error("partial result %s: its density_scale is missing or not above 0", name);
+    double grid = number_of(p, "majorant_grid");
+    m->majorant_scale = number_of(p, "majorant_scale");
+    if (!is_whole(grid, 1, 1 << 16) || !(m->majorant_scale > 0.0 && m->majorant_scale <= 1e6))
+        tl_usage_error("partial result %s: its majorant_grid or majorant_scale is missing or out "
+                       "of range",
+                       name);
+    m->majorant_grid = (int)grid;
+    if (m->majorant_grid > 1 && (!e->segments || (!e->unbiased && m->majorant_scale < 1.0)))
+        tl_usage_error("partial result %s: %s cannot run on majorant grid %d at majorant scale %s "
+                       "(damaged or crafted)",
+                       name, e->name, m->majorant_grid, text_number(m->majorant_scale));
+    int control = -1;
+    for (int k = 0; k < 4; k++)
+        if (strcmp(text_of(p, "control"), CONTROLS[k]) == 0)
+            control = k;
+    int takes_control = estimator_param_index(e, "mu_c") >= 0;
+    if (control < 0 || (!takes_control && control != 0))
+        tl_usage_error("partial result %s: its control '%s' is not one %s takes", name,
+                       text_quoted(text_of(p, "control")), e->name);
+    snprintf(m->control, sizeof m->control, "%s", CONTROLS[control]);
+    double empty = number_of(p, "empty_rays");
+    if (!is_whole(empty, 0, (double)plane_size(&run->plane)))
+        tl_usage_error("partial result %s: its empty_rays is missing or more than its %dx%d rays",
+                       name, run->plane.width, run->plane.height);
+    m->empty_rays = (int)empty;
+    const char *digest = text_of(p, "rays_digest");
+    char *end;
+    m->digest = strtoull(digest, &end, 16);
+    if (strlen(digest) != 16 || *end != '\0' || strspn(digest, "0123456789abcdef") != 16)
+        tl_usage_error("partial result %s: its rays_digest is missing or not 16 hex digits", name);
+    run_image_choice(run);
+}
+
+/* The first fault of values v (n of them) as a ray's knots z or g, or its segment
+ * boundaries (increasing from 0 to 1), majorants or controls (finite, not negative). */
+static int increasing_span(const double *v, int n)
+{
+    for (int i = 1; i < n; i++)
+        if (!(v[i] > v[i - 1]))
+            return 0;
+    return v[0] == 0.0 && v[n - 1] == 1.0;
+}
+
+static int finite_not_negative(const double *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!(isfinite(v[i]) && v[i] >= 0.0))
+            return 0;
+    return 1;
+}
+
+/* Whether every boundary is a knot (both increasing), as profile_set_segments needs. */
+static int boundaries_are_knots(const double *b, int segments, const double *z, int knots)
+{
+    int k = 0;
+    for (int i = 0; i <= segments; i++) {
+        while (k < knots && z[k] < b[i])
+            k++;
+        if (k == knots || z[k] != b[i])
+            return 0;
+    }
+    return 1;
+}
+
+/* Configuration i's ray from the rays section at *at (advanced past it), checked. */
+static void read_ray(const struct partial *p, const char *name, const struct run_definition *run,
+                     int i, uint64_t *at, struct profile *ray)
+{
+    int knots = (int)p->ray_knots[i], segments = (int)p->ray_segments[i];
+    const double *z = p->ray_values + *at, *g = z + knots, *b = g + knots;
+    const double *rate = b + segments + 1, *control = rate + segments;
+    *at += 2 * (uint64_t)knots + (segments > 0 ? 3 * (uint64_t)segments + 1 : 0);
+    int ix = (int)p->index[i] % run->plane.width, iy = (int)p->index[i] / run->plane.width;
+    const char *fault = NULL;
+    if (!increasing_span(z, knots) || !finite_not_negative(g, knots))
+        fault = "knots do not increase from z 0 to 1 or have a negative or non-finite mu";
+    else if ((segments > 0) != (run->image.majorant_grid > 1))
+        fault = "segments do not match its majorant_grid";
+    else if (segments > 0 &&
+             (!increasing_span(b, segments + 1) || !boundaries_are_knots(b, segments, z, knots)))
+        fault = "segment boundaries do not increase from 0 to 1 through its knots";
+    else if (segments > 0 &&
+             (!finite_not_negative(rate, segments) || !finite_not_negative(control, segments)))
+        fault = "segments have a negative or non-finite majorant or control";
+    if (!fault) {
+        char ray_name[300];
+        snprintf(ray_name, sizeof ray_name, "%s ray %d,%d", name, ix, iy);
+        profile_from_knots(ray, ray_name, z, g, knots);
+        if (segments > 0)
+            profile_set_segments(ray, segments, b, rate, control);
+        /* On a grid the segments' majorants are the only ones: a biased estimator needs them
+         * to bound mu, as --majorant-scale 1 or more makes them. */
+        if (segments > 0 && !run->estimator->unbiased && !segments_bound(ray))
+            fault = "segments have majorants below mu, which no majorant grid makes";
+    }
+    if (fault)
+        tl_usage_error("partial result %s: the ray of pixel (%d, %d): its %s (damaged or "
+                       "crafted); render the part again",
+                       name, ix, iy, fault);
+}
+
+/* An image run's source and the rays of its tile, in a plane's array; where the tile is
+ * the whole image, the medium it records is checked against them. */
+static void image_definition(const struct partial *p, const char *name, struct run_definition *run)
+{
+    image_source_of(p, name, run);
+    run->rays = calloc((size_t)plane_size(&run->plane), sizeof *run->rays);
+    if (!run->rays)
+        tl_runtime_error("out of memory for %dx%d rays", run->plane.width, run->plane.height);
+    uint64_t at = 0;
+    int empty = 0;
+    for (int i = 0; i < p->count; i++) {
+        struct profile *ray = &run->rays[p->index[i]];
+        read_ray(p, name, run, i, &at, ray);
+        empty += !(ray->mu_max > 0.0);
+    }
+    if (empty > run->image.empty_rays)
+        tl_usage_error("partial result %s: %d of its rays are empty, more than its empty_rays %d "
+                       "of the whole image (damaged or crafted)",
+                       name, empty, run->image.empty_rays);
+    char what[600];
+    snprintf(what, sizeof what, "partial result %s", name);
+    if (p->count == plane_size(&run->plane))
+        partial_check_image(run, what);
+}
+
+void partial_check_image(const struct run_definition *run, const char *what)
+{
+    int count = plane_size(&run->plane), empty = 0, densest = -1;
+    for (int i = 0; i < count; i++) {
+        const struct profile *ray = &run->rays[i];
+        empty += !(ray->mu_max > 0.0);
+        if (ray->depth > 0.0 && (densest < 0 || ray->depth > run->rays[densest].depth))
+            densest = i;
+    }
+    uint64_t digest = run_image_digest(run->rays, count);
+    if (digest != run->image.digest || empty != run->image.empty_rays || densest < 0 ||
+        run->rays[densest].hash != run->profile.hash)
+        tl_usage_error("%s: the rays make another medium than the header records (digest "
+                       "%016llx, not %016llx; %d empty rays, not %d; or another densest ray than "
+                       "its profile): damaged or crafted; render it again",
+                       what, (unsigned long long)digest, (unsigned long long)run->image.digest,
+                       empty, run->image.empty_rays);
+}
+
+void partial_take_rays(struct run_definition *run, struct run_definition *part, const char *path)
+{
+    const struct tile *t = &part->tile;
+    for (int iy = t->y0; iy < t->y1; iy++)
+        for (int ix = t->x0; ix < t->x1; ix++) {
+            struct profile *ours = &run->rays[iy * run->plane.width + ix];
+            struct profile *theirs = &part->rays[iy * run->plane.width + ix];
+            if (ours->knot_count == 0) {
+                *ours = *theirs;
+                memset(theirs, 0, sizeof *theirs);
+            } else if (run_ray_digest(ours) != run_ray_digest(theirs)) {
+                tl_usage_error("merge: %s holds another ray at pixel (%d, %d) than another part "
+                               "of its tile: another medium; render it again",
+                               text_quoted(path), ix, iy);
+            }
+        }
+}
+
 void partial_run_definition(const struct partial *p, const char *path, struct run_definition *run)
 {
     memset(run, 0, sizeof *run);
@@ -239,8 +427,8 @@ void partial_run_definition(const struct partial *p, const char *path, struct ru
     pl->x = (struct axis_range){number_of(p, "x_lo"), number_of(p, "x_hi")};
     pl->y = (struct axis_range){number_of(p, "y_lo"), number_of(p, "y_hi")};
     pl->has_y = number_of(p, "has_y") != 0.0;
-    pl->x_integer = e->params[e->x_param].integer;
-    pl->y_integer = e->y_param >= 0 && e->params[e->y_param].integer;
+    pl->x_integer = !p->image && e->params[e->x_param].integer;
+    pl->y_integer = !p->image && e->y_param >= 0 && e->params[e->y_param].integer;
     const struct json_member *tile = array_of(p, "tile");
     if (tile && tile->count == 4)
         run->tile = (struct tile){(int)fmin(fmax(tile->numbers[0], -1), 16385),
@@ -264,6 +452,17 @@ void partial_run_definition(const struct partial *p, const char *path, struct ru
     check_run(p, name, run);
     check_snapshots(p, name);
     check_records(p, name, run);
+    if (p->image)
+        image_definition(p, name, run);
+}
+
+void partial_run_free(struct run_definition *run)
+{
+    profile_free(&run->profile);
+    for (int i = 0; run->rays && i < plane_size(&run->plane); i++)
+        profile_free(&run->rays[i]);
+    free(run->rays);
+    run->rays = NULL;
 }
 
 static char mismatch[512];
@@ -282,11 +481,46 @@ static const char *differs_number(const char *what, double theirs, double ours)
     return differs(what, a, b);
 }
 
+/* An image run's medium, field by field (the volume's name is not compared: a path may
+ * differ between the machines that rendered the parts; the rays' digest tells volumes apart). */
+static const char *image_mismatch(const struct partial *p, const struct run_definition *run)
+{
+    const struct image_source *m = &run->image;
+    if (!p->image || !run->rays)
+        return differs("medium", p->image ? "an image" : "a plane",
+                       run->rays ? "an image" : "a plane");
+    if (strcmp(text_of(p, "view"), m->view) != 0)
+        return differs("view", text_of(p, "view"), m->view);
+    if (number_of(p, "width") != run->plane.width || number_of(p, "height") != run->plane.height) {
+        char theirs[64], ours[64];
+        snprintf(theirs, sizeof theirs, "%.0fx%.0f", number_of(p, "width"), number_of(p, "height"));
+        snprintf(ours, sizeof ours, "%dx%d", run->plane.width, run->plane.height);
+        return differs("image size", theirs, ours);
+    }
+    if (number_of(p, "density_scale") != m->density_scale)
+        return differs_number("density scale", number_of(p, "density_scale"), m->density_scale);
+    if (number_of(p, "majorant_grid") != m->majorant_grid)
+        return differs_number("majorant grid", number_of(p, "majorant_grid"), m->majorant_grid);
+    if (number_of(p, "majorant_scale") != m->majorant_scale)
+        return differs_number("majorant scale", number_of(p, "majorant_scale"), m->majorant_scale);
+    if (strcmp(text_of(p, "control"), m->control) != 0)
+        return differs("control", text_of(p, "control"), m->control);
+    char digest[32];
+    snprintf(digest, sizeof digest, "%016llx", (unsigned long long)m->digest);
+    if (strcmp(text_of(p, "rays_digest"), digest) != 0)
+        return differs("medium: the rays' digest", text_of(p, "rays_digest"), digest);
+    return NULL;
+}
+
 const char *partial_mismatch(const struct partial *p, const struct run_definition *run)
 {
     const struct estimator *e = run->estimator;
     if (strcmp(provenance_version(p), TRACKLAB_VERSION) != 0)
         return differs("tracklab version", provenance_version(p), TRACKLAB_VERSION);
+    /* An image's medium first: another one has another profile (its densest ray) too. */
+    const char *image = p->image || run->rays ? image_mismatch(p, run) : NULL;
+    if (image)
+        return image;
     if (strcmp(text_of(p, "estimator"), e->name) != 0)
         return differs("estimator", text_of(p, "estimator"), e->name);
     if (strcmp(text_of(p, "sampling"), estimator_sampling_name(e, run->sampling)) != 0)
@@ -304,8 +538,10 @@ const char *partial_mismatch(const struct partial *p, const struct run_definitio
         return differs_number("profile scale (transmittance)", number_of(p, "profile_scale"),
                               run->profile.scale);
     const struct plane *pl = &run->plane;
-    if (number_of(p, "width") != pl->width || number_of(p, "height") != pl->height)
+    if (number_of(p, "width") != pl->width)
         return differs_number("plane width", number_of(p, "width"), pl->width);
+    if (number_of(p, "height") != pl->height)
+        return differs_number("plane height", number_of(p, "height"), pl->height);
     if (number_of(p, "x_lo") != pl->x.lo || number_of(p, "x_hi") != pl->x.hi)
         return differs_number("x axis start", number_of(p, "x_lo"), pl->x.lo);
     if (pl->has_y && (number_of(p, "y_lo") != pl->y.lo || number_of(p, "y_hi") != pl->y.hi))
