@@ -55,6 +55,7 @@ tracklab_script_test(precision_limits precision_limits.sh $<TARGET_FILE:check_pl
 tracklab_script_test(interruption interruption.sh)
 tracklab_script_test(checkpoint_resume checkpoint_resume.sh)
 tracklab_script_test(split_merge split_merge.sh $<TARGET_FILE:test_exr_matches_csv>)
+tracklab_script_test(image_parts image_parts.sh $<TARGET_FILE:test_exr_matches_csv>)
 tracklab_script_test(crafted_partials crafted_partials.sh $<TARGET_FILE:craft_partial>
                      ${TRACKLAB_PYTHON})
 tracklab_script_test(two_devices two_devices.sh)
