@@ -2,38 +2,51 @@
 # Partial results that are well-formed (a valid CRC) but wrong in one field each, crafted by
 # tests/fuzz/craft_partial.c: merge and render --resume refuse every one with exit status 2,
 # one line naming the fault, and no output; the seed re-saved unchanged still merges to the
-# rows of the run it came from. The Python loader (tracklab plot) refuses a negative
+# rows of the run it came from. The same for an image run's seed and the classes of its
+# medium (format version 2: header fields and rays). The Python loader (tracklab plot) refuses a negative
 # knot_count and a CSV whose width is 1e12 with one line and exit status 2.
 #   crafted_partials.sh TRACKLAB CRAFT_PARTIAL PYTHON
 . "$(dirname "$0")/lib.sh"
 craft=$1 python=$2
 run=(render --quiet --profile spike --transmittance 0.05 --size 4x4 --samples 5000 --seed 2)
+# An image run's seed (format version 2): a whole 4x4 view of the sphere on a majorant grid,
+# with empty rays, whose medium's fields and rays section get classes of their own.
+image=(render --quiet --volume sphere --size 4x4 --majorant-grid 2 --samples 5000 --seed 2)
 "$TRACKLAB" "${run[@]}" --snapshots 1024,2048 --partial "$WORK/seed.tlp" \
     --csv "$WORK/seed.csv" || fail "render the seed"
-mkdir -p "$WORK/crafted"
-"$craft" "$WORK/seed.tlp" "$WORK/crafted" >"$WORK/classes" || fail "craft the partials"
-[ "$(wc -l <"$WORK/classes")" -ge 20 ] || fail "only $(wc -l <"$WORK/classes") classes crafted"
+"$TRACKLAB" "${image[@]}" --snapshots 1024,2048 --partial "$WORK/image_seed.tlp" \
+    --csv "$WORK/image_seed.csv" || fail "render the image seed"
 
-while IFS=$'\t' read -r name message; do
-    file="$WORK/crafted/$name.tlp"
-    if [ "$name" = unchanged ]; then
-        if "$TRACKLAB" merge --quiet "$file" --csv "$WORK/unchanged.csv" &&
-            [ "$(csv_rows "$WORK/unchanged.csv" | wc -l)" -gt 1 ] &&
-            cmp -s <(csv_rows "$WORK/unchanged.csv") <(csv_rows "$WORK/seed.csv"); then
-            pass
-        else
-            fail "the re-saved seed does not merge to the seed's rows"
+# crafted SEED MINIMUM: every class crafted from the seed refused by merge and resume.
+crafted() {
+    local seed=$1 minimum=$2 dir="$WORK/crafted_$1"
+    mkdir -p "$dir"
+    "$craft" "$WORK/$seed.tlp" "$dir" >"$WORK/classes" || fail "craft the partials of $seed"
+    [ "$(wc -l <"$WORK/classes")" -ge "$minimum" ] ||
+        fail "only $(wc -l <"$WORK/classes") classes crafted from $seed"
+    while IFS=$'\t' read -r name message; do
+        file="$dir/$name.tlp"
+        if [ "$name" = unchanged ]; then
+            if "$TRACKLAB" merge --quiet "$file" --csv "$WORK/unchanged.csv" &&
+                [ "$(csv_rows "$WORK/unchanged.csv" | wc -l)" -gt 1 ] &&
+                cmp -s <(csv_rows "$WORK/unchanged.csv") <(csv_rows "$WORK/$seed.csv"); then
+                pass
+            else
+                fail "the re-saved $seed does not merge to its rows"
+            fi
+            continue
         fi
-        continue
-    fi
-    expect_status 2 "$message" -- merge "$file" --csv out.csv
-    expect_status 2 "$message" -- render --resume "$file" --csv out.csv
-done <"$WORK/classes"
+        expect_status 2 "$message" -- merge "$file" --csv out.csv
+        expect_status 2 "$message" -- render --resume "$file" --csv out.csv
+    done <"$WORK/classes"
+}
+crafted seed 20
+crafted image_seed 30
 
 # The Python side, where scripts/test installed it (under CI it must be there).
 if [ -x "$python" ] || [ -n "${CI:-}" ]; then
     expect_status 2 "knot_count, slot_count, has_tail or snapshots are out of range" -- plot \
-        "$WORK/crafted/negative_knot_count_matching.tlp" --out plot.png
+        "$WORK/crafted_seed/negative_knot_count_matching.tlp" --out plot.png
     sed 's/^# width: 4$/# width: 1000000000000/' "$WORK/seed.csv" >"$WORK/wide.csv"
     expect_status 2 "metadata size 1000000000000 x 4 is not a plane tracklab makes" -- plot \
         "$WORK/wide.csv" --out plot.png

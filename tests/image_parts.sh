@@ -2,8 +2,8 @@
 # Image runs (render --volume without --ray) in parts: split by tiles and sample ranges and
 # merged, in one step or two, they give the one-piece run's data rows byte for byte (and its
 # EXR, which holds the CSV's numbers); snapshots merge exactly; a run killed after its first
-# checkpoint, or one that ended at fewer samples, resumed from its partial file alone (or
-# with the run's options, checked against it) gives the uninterrupted run's rows; parts of
+# checkpoint, or one (or a tile) that ended at fewer samples, resumed from its partial file
+# alone (or with the run's options, checked against it) gives the uninterrupted run's rows; parts of
 # another volume, majorant grid, density scale, view, size or control are refused with exit
 # status 2, one line naming the file and the field, and no output.
 #   image_parts.sh TRACKLAB TEST_EXR_MATCHES_CSV
@@ -82,6 +82,17 @@ if "$TRACKLAB" render --quiet --resume "$WORK/short.tlp" --samples 5000 --csv "$
     pass
 else
     fail "an image run of 2048 samples resumed to 5000 differs from the run of 5000"
+fi
+
+# The same for a tile: its partial holds only its own rays.
+"$TRACKLAB" "${run[@]}" --tile 3:9,2:7 --csv "$WORK/tile.csv" || fail "one tile"
+"$TRACKLAB" render --quiet "${medium[@]}" --samples 2048 --seed 5 --tile 3:9,2:7 \
+    --partial "$WORK/short_tile.tlp" || fail "the tile of 2048 samples"
+if "$TRACKLAB" render --quiet --resume "$WORK/short_tile.tlp" --samples 5000 \
+    --csv "$WORK/tile_resumed.csv" && same_rows "$WORK/tile_resumed.csv" "$WORK/tile.csv"; then
+    pass
+else
+    fail "a tile of 2048 samples resumed to 5000 differs from the tile's run of 5000"
 fi
 
 # Killed outright after its first checkpoint, resumed from it: the uninterrupted rows.

@@ -302,8 +302,10 @@ static void read_ray(const struct partial *p, const char *name, const struct run
              (!finite_not_negative(rate, segments) || !finite_not_negative(control, segments)))
         fault = "segments have a negative or non-finite majorant or control";
     if (!fault) {
-        char ray_name[300];
-        snprintf(ray_name, sizeof ray_name, "%s ray %d,%d", name, ix, iy);
+        char ray_name[400]; /* as cli/volume_request.c names the ray */
+        snprintf(ray_name, sizeof ray_name, "%s view %s ray %.17g,%.17g density scale %.17g",
+                 run->image.volume, run->image.view, (ix + 0.5) / run->plane.width,
+                 (iy + 0.5) / run->plane.height, run->image.density_scale);
         profile_from_knots(ray, ray_name, z, g, knots);
         if (segments > 0)
             profile_set_segments(ray, segments, b, rate, control);
@@ -337,7 +339,7 @@ static void image_definition(const struct partial *p, const char *name, struct r
         tl_usage_error("partial result %s: %d of its rays are empty, more than its empty_rays %d "
                        "of the whole image (damaged or crafted)",
                        name, empty, run->image.empty_rays);
-    char what[600];
+    char what[1100];
     snprintf(what, sizeof what, "partial result %s", name);
     if (p->count == plane_size(&run->plane))
         partial_check_image(run, what);
@@ -383,7 +385,9 @@ void partial_take_rays(struct run_definition *run, struct run_definition *part, 
 void partial_run_definition(const struct partial *p, const char *path, struct run_definition *run)
 {
     memset(run, 0, sizeof *run);
-    const char *name = text_quoted(path);
+    char quoted[1024]; /* text_quoted's buffers rotate: an image's rays use them too */
+    snprintf(quoted, sizeof quoted, "%s", text_quoted(path));
+    const char *name = quoted;
     if (strcmp(provenance_version(p), TRACKLAB_VERSION) != 0)
         tl_usage_error("partial result %s was made by tracklab %s, this is %s: use that version "
                        "with it, or render the part again",
@@ -417,6 +421,12 @@ void partial_run_definition(const struct partial *p, const char *path, struct ru
     else
         profile_load(&run->profile, text_of(p, "profile"));
     profile_set_scale(&run->profile, scale);
+    char hash[32]; /* of the knots read, or of the built-in's name */
+    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)run->profile.hash);
+    if (strcmp(text_of(p, "profile_hash"), hash) != 0)
+        tl_usage_error("partial result %s: its profile_hash %s is not its profile's %s (damaged or "
+                       "crafted); render the part again",
+                       name, text_quoted(text_of(p, "profile_hash")), hash);
     run->target_transmittance = t;
     const struct json_member *params = array_of(p, "params");
     for (int i = 0; params && i < params->count && i < ESTIMATOR_MAX_PARAMS; i++)

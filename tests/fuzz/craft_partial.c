@@ -3,7 +3,8 @@
  * "NAME<TAB>what the refusal must say", for tests/crafted_partials.sh, which expects merge
  * and render --resume to refuse every one with exit status 2 and that line. DIR/unchanged.tlp
  * is the seed re-saved (it must still be accepted). The seed needs at least 4
- * configurations, a tail and two snapshots. */
+ * configurations, a tail and two snapshots; an image run's seed (format version 2) gets the
+ * classes of its medium (image_classes) instead. */
 #define _POSIX_C_SOURCE 200809L /* strdup */
 #include "tlp_edit.h"
 
@@ -27,7 +28,8 @@ static void emit(const struct tlp *t, const char *name, const char *message)
 
 static struct tlp copy(const struct tlp *seed)
 {
-    struct tlp t = {strdup(seed->header), malloc(seed->body_length + 1), seed->body_length};
+    struct tlp t = {seed->version, strdup(seed->header), malloc(seed->body_length + 1),
+                    seed->body_length};
     memcpy(t.body, seed->body, seed->body_length);
     return t;
 }
@@ -44,6 +46,85 @@ static void member(const struct tlp *seed, const char *name, const char *key, co
     tlp_free(&t);
 }
 
+/* An f64 of configuration c's ray: value k of its values (tlp_edit.h), set, or added to. */
+static void ray_value(const struct tlp *seed, const char *name, int c, int k, double value, int add,
+                      const char *message)
+{
+    struct tlp t = copy(seed);
+    uint32_t knots, segments;
+    size_t at = tlp_ray_at(&t, c, &knots, &segments) + (size_t)k * 8;
+    if (add) {
+        double v;
+        uint64_t bits = 0;
+        for (int i = 7; i >= 0; i--)
+            bits = bits << 8 | t.body[at + (size_t)i];
+        memcpy(&v, &bits, sizeof v);
+        value += v;
+    }
+    tlp_put_f64(&t, at, value);
+    emit(&t, name, message);
+    tlp_free(&t);
+}
+
+/* The classes of an image run's seed (version 2: its medium's header fields and rays
+ * section); the seed is a whole image (so that its rays' digest is checked) of majorant
+ * grid 2 with empty rays, configuration 5 a ray that meets density. */
+static void image_classes(const struct tlp *seed)
+{
+    member(seed, "image_grid_one", "majorant_grid", "1", "segments do not match its majorant_grid");
+    member(seed, "image_grid_zero", "majorant_grid", "0", "majorant_grid or majorant_scale");
+    member(seed, "image_scale_negative", "majorant_scale", "-1", "majorant_grid or majorant_scale");
+    member(seed, "image_density_zero", "density_scale", "0", "density_scale is missing");
+    member(seed, "image_density_null", "density_scale", "null", "density_scale is missing");
+    member(seed, "image_control_unknown", "control", "\"max\"", "its control 'max' is not one");
+    member(seed, "image_empty_huge", "empty_rays", "1e6", "its empty_rays is missing or more");
+    member(seed, "image_empty_fewer", "empty_rays", "1", "of its rays are empty, more than");
+    member(seed, "image_empty_more", "empty_rays", "13", "rays make another medium");
+    member(seed, "image_digest_short", "rays_digest", "\"12ab\"", "not 16 hex digits");
+    member(seed, "image_digest_other", "rays_digest", "\"0123456789abcdef\"",
+           "rays make another medium");
+    member(seed, "image_ray_values_zero", "ray_values", "0", "ray_values is missing");
+    member(seed, "image_ray_values_more", "ray_values", "3000", "length does not match");
+    member(seed, "image_medium_plane", "medium", "\"plane\"", "version 2 but its medium");
+    member(seed, "image_no_view", "view", "\"\"", "its volume or view is missing");
+    member(seed, "image_axes", "y_lo", "0", "axes are not an image's");
+    member(seed, "image_other_profile", "profile_hash", "\"0000000000000000\"",
+           "its profile_hash 0000000000000000 is not its profile's");
+    struct tlp t = copy(seed);
+    t.version = 1;
+    emit(&t, "image_version_one", "version 1 but names a medium");
+    tlp_free(&t);
+    t = copy(seed);
+    tlp_put_u32(&t, tlp_ray_counts_at(&t, 0), 1);
+    emit(&t, "image_one_knot", "a ray's knot or segment count is out of range");
+    tlp_free(&t);
+    t = copy(seed);
+    tlp_put_u32(&t, tlp_ray_counts_at(&t, 0), tlp_get_u32(&t, tlp_ray_counts_at(&t, 0)) + 1);
+    emit(&t, "image_knots_beyond_values", "do not add up to its ray_values");
+    tlp_free(&t);
+    uint32_t knots, segments;
+    tlp_ray_at(seed, 5, &knots, &segments);
+    if (knots < 3 || segments < 1) {
+        fprintf(stderr, "craft_partial: the image seed's ray 5 has %u knots, %u segments\n", knots,
+                segments);
+        exit(2);
+    }
+    int k = (int)knots, g = k, b = 2 * k, rate = b + (int)segments + 1;
+    ray_value(seed, "image_first_z", 5, 0, 0.5, 0, "knots do not increase from z 0 to 1");
+    ray_value(seed, "image_z_back", 5, 1, 0.0, 0, "knots do not increase from z 0 to 1");
+    ray_value(seed, "image_mu_negative", 5, g + 1, -1.0, 0, "a negative or non-finite mu");
+    ray_value(seed, "image_mu_nan", 5, g + 1, NAN, 0, "a negative or non-finite mu");
+    ray_value(seed, "image_mu_raised", 5, g + k / 2, 1.0, 1, "rays make another medium");
+    ray_value(seed, "image_boundary_off_knot", 5, b + 1, 0.123456789, 0,
+              "segment boundaries do not increase");
+    ray_value(seed, "image_boundary_end", 5, b + (int)segments, 0.999, 0,
+              "segment boundaries do not increase");
+    ray_value(seed, "image_majorant_nan", 5, rate, NAN, 0, "non-finite majorant or control");
+    ray_value(seed, "image_control_negative", 5, rate + (int)segments, -1.0, 0,
+              "non-finite majorant or control");
+    ray_value(seed, "image_majorant_raised", 5, rate, 1.0, 1, "rays make another medium");
+}
+
 int main(int argc, char **argv)
 {
     struct tlp seed;
@@ -58,6 +139,11 @@ int main(int argc, char **argv)
         return 2;
     }
     emit(&seed, "unchanged", "");
+    if (seed.version == 2) {
+        image_classes(&seed);
+        tlp_free(&seed);
+        return 0;
+    }
 
     /* The header, field by field. */
     member(&seed, "other_version", "made_by", "\"0.0.1\"", "was made by tracklab 0.0.1, this is");

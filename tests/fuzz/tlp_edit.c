@@ -28,6 +28,7 @@ int tlp_parse(struct tlp *t, const unsigned char *data, size_t length)
     memset(t, 0, sizeof *t);
     if (length < 24 || memcmp(data, MAGIC, 8) != 0)
         return -1;
+    t->version = (uint32_t)get(data + 8, 4);
     size_t header_length = get(data + 12, 4);
     size_t body = (16 + header_length + 7) / 8 * 8;
     if (body > length - 4)
@@ -76,7 +77,7 @@ unsigned char *tlp_bytes(const struct tlp *t, size_t *length)
     if (!data)
         return NULL;
     memcpy(data, MAGIC, 8);
-    put(data + 8, 1, 4);
+    put(data + 8, t->version, 4);
     put(data + 12, header_length, 4);
     memcpy(data + 16, t->header, header_length);
     memcpy(data + body, t->body, t->body_length);
@@ -204,6 +205,30 @@ size_t tlp_snapshot_at(const struct tlp *t, int snapshot, int configuration, enu
     size_t tail = field(t, "has_tail") ? count : 0;
     return records_at(t) + (count * field(t, "slot_count") + tail) * RECORD +
            ((size_t)snapshot * count + (size_t)configuration) * RECORD + (size_t)f * 8;
+}
+
+size_t tlp_ray_counts_at(const struct tlp *t, int configuration)
+{
+    size_t section = (field(t, "count") + field(t, "ray_values")) * 8;
+    size_t start = section <= t->body_length ? t->body_length - section : 0;
+    return start + (size_t)configuration * 8;
+}
+
+uint32_t tlp_get_u32(const struct tlp *t, size_t at)
+{
+    return at + 4 <= t->body_length ? (uint32_t)get(t->body + at, 4) : 0;
+}
+
+size_t tlp_ray_at(const struct tlp *t, int configuration, uint32_t *knots, uint32_t *segments)
+{
+    size_t at = tlp_ray_counts_at(t, (int)field(t, "count"));
+    for (int c = 0; c <= configuration; c++) {
+        *knots = tlp_get_u32(t, tlp_ray_counts_at(t, c));
+        *segments = tlp_get_u32(t, tlp_ray_counts_at(t, c) + 4);
+        if (c < configuration)
+            at += (2 * (size_t)*knots + (*segments ? 3 * (size_t)*segments + 1 : 0)) * 8;
+    }
+    return at;
 }
 
 void tlp_put_u32(struct tlp *t, size_t at, uint32_t v)

@@ -10,7 +10,8 @@
 #include <stdint.h>
 
 struct tlp {
-    char *header; /* the JSON text, NUL-terminated, without padding */
+    uint32_t version; /* the format's: 1 a plane run's, 2 an image run's */
+    char *header;     /* the JSON text, NUL-terminated, without padding */
     unsigned char *body;
     size_t body_length;
 };
@@ -44,6 +45,13 @@ size_t tlp_index_at(const struct tlp *t, int configuration); /* u32 index; flags
 size_t tlp_block_at(const struct tlp *t, int configuration, int slot, enum tlp_field field);
 size_t tlp_tail_at(const struct tlp *t, int configuration, enum tlp_field field);
 size_t tlp_snapshot_at(const struct tlp *t, int snapshot, int configuration, enum tlp_field field);
+/* An image run's rays section (version 2), at the end of the body: configuration c's u32
+ * knot count (its u32 segment count at +4), and the offset of its first value, *knots and
+ * *segments its counts (the values: K z, K g, and where S > 0, S + 1 boundaries, S
+ * majorants, S controls, each f64). */
+size_t tlp_ray_counts_at(const struct tlp *t, int configuration);
+size_t tlp_ray_at(const struct tlp *t, int configuration, uint32_t *knots, uint32_t *segments);
+uint32_t tlp_get_u32(const struct tlp *t, size_t at);
 /* Overwrites bytes of the body (out of range: nothing). */
 void tlp_put_u32(struct tlp *t, size_t at, uint32_t v);
 void tlp_put_u64(struct tlp *t, size_t at, uint64_t v);
