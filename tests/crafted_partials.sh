@@ -3,8 +3,9 @@
 # tests/fuzz/craft_partial.c: merge and render --resume refuse every one with exit status 2,
 # one line naming the fault, and no output; the seed re-saved unchanged still merges to the
 # rows of the run it came from. The same for an image run's seed and the classes of its
-# medium (format version 2: header fields and rays). The Python loader (tracklab plot) refuses a negative
-# knot_count and a CSV whose width is 1e12 with one line and exit status 2.
+# medium (format version 2: header fields and rays). The Python loader (tracklab plot)
+# refuses a negative knot_count, an image's ray counts that do not add up and a CSV whose
+# width is 1e12 with one line and exit status 2, and draws the image seed.
 #   crafted_partials.sh TRACKLAB CRAFT_PARTIAL PYTHON
 . "$(dirname "$0")/lib.sh"
 craft=$1 python=$2
@@ -45,8 +46,16 @@ crafted image_seed 30
 
 # The Python side, where scripts/test installed it (under CI it must be there).
 if [ -x "$python" ] || [ -n "${CI:-}" ]; then
-    expect_status 2 "knot_count, slot_count, has_tail or snapshots are out of range" -- plot \
+    expect_status 2 "knot_count, slot_count, has_tail, snapshots or ray_values are out of range" -- plot \
         "$WORK/crafted_seed/negative_knot_count_matching.tlp" --out plot.png
+    expect_status 2 "do not add up to its ray_values" -- plot \
+        "$WORK/crafted_image_seed/image_knots_beyond_values.tlp" --out plot.png
+    if "$TRACKLAB" plot "$WORK/image_seed.tlp" --out "$WORK/image_seed.png" 2>"$WORK/plot.err" &&
+        [ -s "$WORK/image_seed.png" ]; then
+        pass
+    else
+        fail "tracklab plot of an image run's partial: $(cat "$WORK/plot.err")"
+    fi
     sed 's/^# width: 4$/# width: 1000000000000/' "$WORK/seed.csv" >"$WORK/wide.csv"
     expect_status 2 "metadata size 1000000000000 x 4 is not a plane tracklab makes" -- plot \
         "$WORK/wide.csv" --out plot.png

@@ -1,12 +1,14 @@
 """The partial-result format (.tlp, host/io/partial.h): exact statistics of a run or a
 part of one. Little-endian:
 
-  8 bytes magic "\\x89TLP\\r\\n\\x1a\\n", u32 version (1), u32 H, H bytes of a flat JSON
-  header (zeros to a multiple of 8), count x (u32 plane index, u32 flags: bit 0 double
-  precision), knot_count x (f64 z, f64 g), count x slot_count records (the blocks,
-  configuration-major), count records (the tail, where has_tail), snapshot_count x count
-  records, u32 CRC-32 of every byte before it. A record: u64 count, lookups, nonfinite,
-  truncated; f64 mean, m2, m3, m4.
+  8 bytes magic "\\x89TLP\\r\\n\\x1a\\n", u32 version (1 a plane run's, 2 an image run's),
+  u32 H, H bytes of a flat JSON header (zeros to a multiple of 8), count x (u32 plane
+  index, u32 flags: bit 0 double precision), knot_count x (f64 z, f64 g), count x
+  slot_count records (the blocks, configuration-major), count records (the tail, where
+  has_tail), snapshot_count x count records, then in version 2 the rays section: count x
+  (u32 K knots, u32 S segments), then ray_values f64: per configuration K z, K g and, where
+  S > 0, S + 1 boundaries, S majorants, S controls; last a u32 CRC-32 of every byte before
+  it. A record: u64 count, lookups, nonfinite, truncated; f64 mean, m2, m3, m4.
 
 The final statistics of a configuration are its blocks folded left to right with the
 pairwise formulas, then the tail (tracklab.moments.fold).
@@ -24,7 +26,7 @@ from .moments import RECORD_DTYPE, Moments, fold
 from .render import Render, index_columns
 
 MAGIC = b"\x89TLP\r\n\x1a\n"
-VERSION = 1
+VERSIONS = (1, 2)  # a plane run's, an image run's (with its rays)
 
 
 def read_partial(path):
@@ -36,9 +38,9 @@ def read_partial(path):
     if len(data) < 24 or data[:8] != MAGIC:
         raise InputError(f"{path}: not a tracklab partial result (no magic)")
     version, hlen = struct.unpack_from("<II", data, 8)
-    if version != VERSION:
+    if version not in VERSIONS:
         raise InputError(f"{path}: partial-result format version {version}, this reader "
-                         f"knows {VERSION}")
+                         f"knows {', '.join(map(str, VERSIONS))}")
     if struct.unpack_from("<I", data, len(data) - 4)[0] != zlib.crc32(data[:-4]):
         raise InputError(f"{path}: checksum mismatch (the file is damaged or truncated)")
     try:
@@ -49,17 +51,23 @@ def read_partial(path):
         snaps = [_whole(s) for s in header["snapshots"]]
         if _whole(header.get("record_bytes", 64)) != RECORD_DTYPE.itemsize:
             raise ValueError("record_bytes")
+        image = version == 2
+        ray_values = _whole(header["ray_values"]) if image else 0
+        if image != (header.get("medium") == "image"):
+            raise ValueError("medium")
     except (ValueError, OverflowError, KeyError, TypeError, AttributeError,
             UnicodeDecodeError):
         raise InputError(f"{path}: its header is not readable or lacks fields") from None
     # The limits the C reader keeps (host/io/partial.c), checked before any size is computed.
     if not (0 < count <= 16384 * 16384 and 0 <= knots <= 1 << 24 and 0 <= slots <= 130
-            and has_tail in (0, 1) and all(s > 0 for s in snaps)):
-        raise InputError(f"{path}: its header's count, knot_count, slot_count, has_tail or "
-                         "snapshots are out of range (damaged or crafted)")
+            and has_tail in (0, 1) and all(s > 0 for s in snaps)
+            and (not image or 4 * count <= ray_values <= 1 << 34)):
+        raise InputError(f"{path}: its header's count, knot_count, slot_count, has_tail, "
+                         "snapshots or ray_values are out of range (damaged or crafted)")
     at = (16 + hlen + 7) // 8 * 8
     need = (at + count * 8 + knots * 16
-            + count * (slots + has_tail + len(snaps)) * RECORD_DTYPE.itemsize + 4)
+            + count * (slots + has_tail + len(snaps)) * RECORD_DTYPE.itemsize + 4
+            + (count * 8 + ray_values * 8 if image else 0))
     if need != len(data):
         raise InputError(f"{path}: its length does not match its header (truncated?)")
     index_flags = np.frombuffer(data, dtype="<u4", count=2 * count, offset=at).reshape(-1, 2)
@@ -76,6 +84,7 @@ def read_partial(path):
     blocks = records(count * slots).reshape(count, slots)
     tail = records(count) if has_tail else None
     snapshot_records = [records(count) for _ in snaps]
+    rays = _rays(path, data, at, count, ray_values) if image else None
 
     meta_items = [(k[5:], v) for k, v in header.items() if k.startswith("meta.")]
     if not meta_items:
@@ -101,7 +110,15 @@ def read_partial(path):
     final = _reorder(final, order)
     precision = np.where(index_flags[:, 0 + 1] & 1, 64, 32)[order]
     t = stub.transmittance
+    if rays is not None:  # an image: each pixel's own ray, exactly (mu linear between knots)
+        rays = [rays[i] for i in order]
+        depth = np.array([float(np.sum(0.5 * (g[1:] + g[:-1]) * np.diff(z)))
+                          for z, g, _, _, _ in rays])
+        t = np.exp(-depth)
     columns, names = _columns(stub, final, precision, t)
+    if rays is not None:
+        columns.update({"T": t, "depth": depth})
+        names += ["T", "depth"]
     snapshots = []
     for n, rec in zip(snaps, snapshot_records):
         m = _reorder(Moments.from_records(rec), order)
@@ -112,7 +129,30 @@ def read_partial(path):
                moments=final, knots=knots_zg,
                profile_scale=float(scale) if isinstance(scale, (int, float)) else None)
     r.header = {k: v for k, v in header.items() if not k.startswith("meta.")}
+    r.rays = rays  # an image's: (z, g, boundaries, majorants, controls) row by row
     return r
+
+
+def _rays(path, data, at, count, values):
+    """An image run's rays section, its counts checked against ray_values as the C reader
+    checks them (host/io/partial.c); the values' own checks are the C reader's."""
+    table = np.frombuffer(data, dtype="<u4", count=2 * count, offset=at).reshape(-1, 2)
+    knots, segments = table[:, 0].astype(np.int64), table[:, 1].astype(np.int64)
+    sizes = 2 * knots + np.where(segments > 0, 3 * segments + 1, 0)
+    if (knots < 2).any() or (knots > 1 << 24).any() or (segments > 1 << 24).any() or \
+            int(sizes.sum()) != values:
+        raise InputError(f"{path}: its rays' knot and segment counts are out of range or do "
+                         "not add up to its ray_values (damaged or crafted)")
+    v = np.frombuffer(data, dtype="<f8", count=values, offset=at + count * 8)
+    rays, start = [], 0
+    for k, s, size in zip(knots, segments, sizes):
+        z, g = v[start:start + k], v[start + k:start + 2 * k]
+        b = v[start + 2 * k:start + 2 * k + s + 1] if s else v[:0]
+        rate = v[start + 2 * k + s + 1:start + 2 * k + 2 * s + 1] if s else v[:0]
+        control = v[start + 2 * k + 2 * s + 1:start + size] if s else v[:0]
+        rays.append((z, g, b, rate, control))
+        start += size
+    return rays
 
 
 def _whole(value):
