@@ -6,7 +6,7 @@
 # 4-task array and its afterok merge, and checks that the merged CSV's data rows and the
 # EXR's channels and attributes (less provenance) equal the one-piece run's; then that a
 # failing part cancels the merge. Before that, without Slurm: submit's usage errors, its
-# --dry-run, and parallel-render on the same split. Every daemon is stopped at the end.
+# --dry-run, and parallel-render on the same split, of the plane and of an image run. Every daemon is stopped at the end.
 # Exit 77 (skipped), with one line, where Slurm cannot start: not root, or slurm-wlm and
 # munge missing and not installable.
 set -euo pipefail
@@ -126,22 +126,29 @@ mkdir -p "$WORK/one"
 "$TRACKLAB" render "${RUN[@]}" --seed 8 -q --exr "$WORK/one/seed8.exr" --csv "$WORK/one/seed8.csv" ||
     { echo "slurm: the one-piece render with seed 8 failed"; exit 1; }
 
-# compare_outputs DIR STEM LABEL: DIR/STEM.csv and .exr equal the one-piece run's.
+# An image run (a view of a volume, one ray per pixel, on a majorant grid): parallel-render
+# splits it as it splits a plane.
+IMAGE=(--volume cloud --size 12x10 --majorant-grid 4 --samples 5000 --seed 7)
+"$TRACKLAB" render "${IMAGE[@]}" -q --csv "$WORK/one/image.csv" --exr "$WORK/one/image.exr" ||
+    { echo "slurm: the one-piece image render failed"; exit 1; }
+
+# compare_outputs DIR STEM LABEL [ONE]: DIR/STEM.csv and .exr equal the one-piece run's
+# ($WORK/one/ONE.*, default plane).
 compare_outputs() {
-    local dir=$1 stem=$2 label=$3
-    if [ -f "$dir/$stem.csv" ] && cmp -s <(csv_rows "$WORK/one/plane.csv") <(csv_rows "$dir/$stem.csv"); then
+    local dir=$1 stem=$2 label=$3 one=$WORK/one/${4:-plane}
+    if [ -f "$dir/$stem.csv" ] && cmp -s <(csv_rows "$one.csv") <(csv_rows "$dir/$stem.csv"); then
         pass
     else
         fail "$label: the merged CSV's data rows differ from the one-piece run's (or it is missing)"
     fi
     if [ "$have_oiiotool" -eq 1 ] && [ -f "$dir/$stem.exr" ]; then
-        if cmp -s <(exr_header "$WORK/one/plane.exr") <(exr_header "$dir/$stem.exr"); then
+        if cmp -s <(exr_header "$one.exr") <(exr_header "$dir/$stem.exr"); then
             pass
         else
-            fail "$label: EXR attributes differ: $(diff <(exr_header "$WORK/one/plane.exr") <(exr_header "$dir/$stem.exr") | head -n 6 | tr '\n' ' ')"
+            fail "$label: EXR attributes differ: $(diff <(exr_header "$one.exr") <(exr_header "$dir/$stem.exr") | head -n 6 | tr '\n' ' ')"
         fi
         mkdir -p "$WORK/px/$label"
-        if exr_pixels "$WORK/one/plane.exr" "$WORK/px/$label/a.exr" &&
+        if exr_pixels "$one.exr" "$WORK/px/$label/a.exr" &&
             exr_pixels "$dir/$stem.exr" "$WORK/px/$label/b.exr" &&
             cmp -s "$WORK/px/$label/a.exr" "$WORK/px/$label/b.exr"; then
             pass
@@ -225,6 +232,13 @@ if [ -x "$PARALLEL" ]; then
         compare_outputs "$WORK/local" plane parallel-render
     else
         fail "parallel-render failed: $(tail -n 5 "$WORK/local.out")"
+    fi
+    if "$PARALLEL" render --tracklab "$TRACKLAB" --tiles 2x2 --sample-splits 2 --jobs 2 \
+        --out "$WORK/local_image" --name image -- "${IMAGE[@]}" -q >"$WORK/local_image.out" 2>&1; then
+        pass
+        compare_outputs "$WORK/local_image" image parallel-render-image image
+    else
+        fail "parallel-render of an image failed: $(tail -n 5 "$WORK/local_image.out")"
     fi
 fi
 
