@@ -135,6 +135,13 @@ for case in "sphere|--volume sphere --size 12x10 --majorant-grid 4|another mediu
 done
 "$TRACKLAB" render --quiet --profile bump --size 12x10 --samples 5000 --partial "$WORK/plane.tlp" ||
     fail "render a plane's part"
+# The format's version: 2 for an image run's file (its rays), still 1 for a plane's.
+version() { od -An -tu4 -j8 -N4 "$1" | tr -d ' '; }
+if [ "$(version "$first")" = 2 ] && [ "$(version "$WORK/plane.tlp")" = 1 ]; then
+    pass
+else
+    fail "format versions $(version "$first") (image) and $(version "$WORK/plane.tlp") (plane), not 2 and 1"
+fi
 expect_status 2 "another medium (a plane, not an image)" -- merge "$first" "$WORK/plane.tlp" --csv out.csv
 expect_status 2 "belongs to another run: another density scale (1, not 3)" -- render --quiet \
     "${medium[@]}" --density-scale 3 --samples 2048 --seed 5 --resume "$WORK/short.tlp" --csv out.csv

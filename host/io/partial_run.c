@@ -2,9 +2,8 @@
 #include "io/partial.h"
 
 #include "core/fail.h"
-#include "core/text.h"
-
 #include "core/segments.h"
+#include "core/text.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -250,8 +249,7 @@ static void image_source_of(const struct partial *p, const char *name, struct ru
     run_image_choice(run);
 }
 
-/* The first fault of values v (n of them) as a ray's knots z or g, or its segment
- * boundaries (increasing from 0 to 1), majorants or controls (finite, not negative). */
+/* Whether v (n of them) increases from 0 to 1: a ray's knots z, or its segments' bounds. */
 static int increasing_span(const double *v, int n)
 {
     for (int i = 1; i < n; i++)
@@ -260,6 +258,7 @@ static int increasing_span(const double *v, int n)
     return v[0] == 0.0 && v[n - 1] == 1.0;
 }
 
+/* Whether every one of v is finite and not negative: mu at knots, majorants, controls. */
 static int finite_not_negative(const double *v, int n)
 {
     for (int i = 0; i < n; i++)
@@ -286,8 +285,9 @@ static void read_ray(const struct partial *p, const char *name, const struct run
                      int i, uint64_t *at, struct profile *ray)
 {
     int knots = (int)p->ray_knots[i], segments = (int)p->ray_segments[i];
-    const double *z = p->ray_values + *at, *g = z + knots, *b = g + knots;
-    const double *rate = b + segments + 1, *control = rate + segments;
+    const double *z = p->ray_values + *at, *g = z + knots, *b = g + knots; /* b: past g */
+    const double *rate = segments > 0 ? b + segments + 1 : b;
+    const double *control = rate + segments;
     *at += 2 * (uint64_t)knots + (segments > 0 ? 3 * (uint64_t)segments + 1 : 0);
     int ix = (int)p->index[i] % run->plane.width, iy = (int)p->index[i] / run->plane.width;
     const char *fault = NULL;
