@@ -6,8 +6,8 @@
 The CSV, EXR and partial result (.tlp) of one render agree (axes, metadata, values: the
 .tlp's folded moments give the CSV's doubles exactly, the EXR's floats to float
 precision); pandas.read_csv(comment='#') reads the CSV; `render --csv -` pipes into the
-loader; snapshots, tiles, one-row planes, integer axes, CSV profiles with custom axes;
-broken inputs raise InputError with one line naming the file.
+loader; snapshots, tiles, an image run's tile, one-row planes, integer axes, CSV profiles
+with custom axes; broken inputs raise InputError with one line naming the file.
 """
 
 import math
@@ -197,6 +197,27 @@ def t_csv_profile_custom_axes():
                                                                         6 - 0.5 / 6 * 8)
         mu = r.mu(np.array([0.0, 0.3, 0.45, 1.0]))
         assert np.allclose(mu, [1.0, 4.0, 2.25, 2.0]), mu
+
+
+def t_image_tile():
+    """An image run's tile (format version 2): the measured columns exactly, each pixel's
+    own T and depth from its ray's knots to rounding, the rays of the tile's pixels."""
+    stem = WORK / "image"
+    testlib.render(TRACKLAB, "--volume", "cloud", "--size", "12x10", "--majorant-grid", "4",
+                   "--samples", "1024", "--tile", "3:9,2:7", "--csv", f"{stem}.csv",
+                   "--partial", f"{stem}.tlp")
+    c, t = tracklab.load(f"{stem}.csv"), tracklab.load(f"{stem}.tlp")
+    assert t.tile == (3, 9, 2, 7) and t.shape == (5, 6), (t.tile, t.shape)
+    assert len(t.rays) == 30 and all(len(b) == len(m) + 1 > 1 for _, _, b, m, _ in t.rays)
+    for name in ("mean", "variance", "samples", "u", "v"):
+        assert np.array_equal(c.grid(name), t.grid(name), equal_nan=True), name
+    # The same integral of mu (linear between knots) summed in another order than the C
+    # program's: a sum of n positive terms rounds to within about n ulps, T = exp(-depth)
+    # as much (its relative error is the depth's absolute one, depth below 1 here).
+    n = max(len(z) for z, _, _, _, _ in t.rays)
+    assert c.grid("depth").max() < 1.0
+    for name in ("T", "depth"):
+        assert np.allclose(c.grid(name), t.grid(name), rtol=4 * n * 2.0 ** -52, atol=0), name
 
 
 def expect_input_error(path, part):
