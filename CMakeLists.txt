@@ -164,6 +164,7 @@ find_library(TBB_LIBRARY tbb REQUIRED)
 find_library(IMATH_LIBRARY Imath REQUIRED)
 add_library(tracklab_volume STATIC
   host/volume/builtin_volumes.c
+  host/volume/device_grid.c
   host/volume/majorant_grid.c
   host/volume/nanovdb_file.cpp
   host/volume/openvdb_file.cpp

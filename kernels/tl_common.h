@@ -36,6 +36,7 @@
 typedef uint tl_u32;
 typedef ulong tl_u64;
 #else
+#include <stddef.h>
 #include <stdint.h>
 #define TL_FP64 1
 #define TL_GLOBAL
@@ -163,5 +164,6 @@ TL_FUNC tl_u32 tl_piece_samples(tl_u32 max_points, tl_u64 loop_budget)
 #define TL_ARG_THRESHOLDS 2
 #define TL_ARG_CHUNKS 3
 #define TL_ARG_LAUNCH 4
+#define TL_ARG_GRID 5 /* grid lookups' voxels (tl_profile.h); a dummy value otherwise */
 
 #endif

@@ -1,4 +1,5 @@
-/* Extinction profiles mu(z) on [0, 1]: the built-in shapes and piecewise-linear tables.
+/* Extinction profiles mu(z) on [0, 1]: the built-in shapes, piecewise-linear tables, and a
+ * volume ray's trilinear lookups in the voxel grid itself.
  * tl_profile never crosses the host/device boundary: each side builds its own. */
 #ifndef TL_PROFILE_H
 #define TL_PROFILE_H
@@ -15,11 +16,21 @@
 #define TL_PROFILE_COS 7u
 #define TL_PROFILE_EXPFALL 8u
 #define TL_PROFILE_TABLE 9u /* piecewise linear through knots */
-#define TL_PROFILE_KIND_COUNT 10u
+#define TL_PROFILE_GRID 10u /* trilinear in a voxel grid along a ray's line */
+#define TL_PROFILE_KIND_COUNT 11u
+
+/* The voxel grid of grid lookups, one float buffer: TL_GRID_HEADER values, the first three
+ * the box's voxel counts n0, n1, n2 (whole numbers, exact in float), then the voxels dense,
+ * x fastest: voxel (i, j, k) of the box at [TL_GRID_HEADER + (k n1 + j) n0 + i]. Outside
+ * the box every voxel is 0 (the volume's background). */
+#define TL_GRID_HEADER 4u
 
 /* mu(z) = scale * g(z); for a table, g interpolates the knots. The device reads scale and
  * the knots from one buffer: [scale, z_0 .. z_n-1, g_0 .. g_n-1], one such run of values per
- * profile (an image run has one per ray; each configuration names the start of its own). */
+ * profile (an image run has one per ray; each configuration names the start of its own).
+ * A grid lookup's profile has three "knots": z holds the line's origin and g its direction
+ * in the grid's index space (box's first voxel at 0), and g(z) is the trilinear value of
+ * the grid at origin + z direction. */
 typedef struct {
     tl_u32 kind;
     tl_u32 knot_count;
@@ -32,12 +43,13 @@ typedef struct {
      * segment_rate[i] and control segment_control[i], in mu's units. */
     tl_u32 segment_count;
     TL_GLOBAL const tl_real *segment_z, *segment_rate, *segment_control;
+    TL_GLOBAL const float *grid; /* grid lookups' voxels (TL_GRID_HEADER's layout) */
 } tl_profile;
 
 /* The profile whose values start at data: [scale, z_0 .. z_n-1, g_0 .. g_n-1], then, with
  * segments, their m + 1 boundaries, m majorants and m controls. */
 TL_FUNC tl_profile tl_profile_at(tl_u32 kind, tl_u32 knot_count, tl_u32 segment_count,
-                                 TL_GLOBAL const tl_real *data)
+                                 TL_GLOBAL const tl_real *data, TL_GLOBAL const float *grid)
 {
     TL_GLOBAL const tl_real *segments = data + 1 + 2 * knot_count;
     tl_profile p = {kind,
@@ -48,7 +60,8 @@ TL_FUNC tl_profile tl_profile_at(tl_u32 kind, tl_u32 knot_count, tl_u32 segment_
                     segment_count,
                     segments,
                     segments + segment_count + 1,
-                    segments + 2 * segment_count + 1};
+                    segments + 2 * segment_count + 1,
+                    grid};
     return p;
 }
 
@@ -111,17 +124,60 @@ TL_FUNC tl_real tl_table_eval(const tl_profile *p, tl_real z)
     return p->knot_g[lo] + t * (p->knot_g[lo + 1] - p->knot_g[lo]);
 }
 
-/* mu at one point per lane: built-in shapes in vector arithmetic, tables lane by lane.
- * Points of lanes that take no lookup may lie anywhere (past 1, or NaN): tables clamp them
- * into [0, 1], and their values are never used. */
+/* The grid's voxel at box coordinates (i, j, k), 0 outside the box. */
+TL_FUNC tl_real tl_grid_voxel(TL_GLOBAL const float *grid, const int n[3], int i, int j, int k)
+{
+    if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2])
+        return (tl_real)0;
+    return (tl_real)
+        grid[TL_GRID_HEADER + ((size_t)k * (size_t)n[1] + (size_t)j) * (size_t)n[0] + (size_t)i];
+}
+
+/* Trilinear interpolation of the voxels at box coordinates p (voxel centres at whole
+ * numbers), as volume_mu_index computes it on the host. p is clamped into [-1, n], where the
+ * support ends (outside it every corner is 0), so that the conversion to int is defined. */
+TL_FUNC tl_real tl_grid_trilinear(TL_GLOBAL const float *grid, const tl_real p[3])
+{
+    int n[3] = {(int)grid[0], (int)grid[1], (int)grid[2]}, c[3];
+    tl_real f[3];
+    for (int a = 0; a < 3; a++) {
+        tl_real x = TL_FMAX(TL_FMIN(p[a], (tl_real)n[a]), (tl_real)-1);
+        tl_real low = floor(x);
+        c[a] = (int)low;
+        f[a] = x - low;
+    }
+    tl_real value = (tl_real)0;
+    for (int corner = 0; corner < 8; corner++) {
+        int dx = corner & 1, dy = corner >> 1 & 1, dz = corner >> 2;
+        tl_real w = (dx ? f[0] : (tl_real)1 - f[0]) * (dy ? f[1] : (tl_real)1 - f[1]) *
+                    (dz ? f[2] : (tl_real)1 - f[2]);
+        value += w * tl_grid_voxel(grid, n, c[0] + dx, c[1] + dy, c[2] + dz);
+    }
+    return value;
+}
+
+/* g at z of a grid lookup's line: the trilinear value at origin + z direction. */
+TL_FUNC tl_real tl_grid_eval(const tl_profile *p, tl_real z)
+{
+    tl_real point[3];
+    for (int a = 0; a < 3; a++)
+        point[a] = p->knot_z[a] + z * p->knot_g[a];
+    return tl_grid_trilinear(p->grid, point);
+}
+
+/* mu at one point per lane: built-in shapes in vector arithmetic, tables and grids lane by
+ * lane. Points of lanes that take no lookup may lie anywhere (past 1, or NaN): tables and
+ * grids clamp them into [0, 1], and their values are never used. */
 TL_FUNC tl_vreal tl_profile_eval(const tl_profile *p, tl_vreal z)
 {
-    if (p->kind != TL_PROFILE_TABLE)
+    if (p->kind != TL_PROFILE_TABLE && p->kind != TL_PROFILE_GRID)
         return p->scale * tl_shape_lanes(p->kind, z);
     tl_real points[TL_LANES], values[TL_LANES];
     TL_VSTORE(z, points);
-    for (int i = 0; i < TL_LANES; i++)
-        values[i] = tl_table_eval(p, TL_FMAX(TL_FMIN(points[i], (tl_real)1), (tl_real)0));
+    for (int i = 0; i < TL_LANES; i++) {
+        tl_real at = TL_FMAX(TL_FMIN(points[i], (tl_real)1), (tl_real)0);
+        values[i] = p->kind == TL_PROFILE_GRID ? tl_grid_eval(p, at) : tl_table_eval(p, at);
+    }
     return p->scale * TL_VLOAD(values);
 }
 

@@ -38,7 +38,7 @@ __kernel void tl_loop_probe(__global tl_u32 *io)
 /* Argument order: TL_ARG_* in tl_common.h. */
 __kernel void tl_estimate(__global const tl_config *configs, __global const tl_real *profile_data,
                           __global const tl_u32 *thresholds, __global tl_chunk *chunks,
-                          tl_launch launch)
+                          tl_launch launch, __global const float *grid)
 {
     /* Work-group g of dimension 0 holds piece g % pieces of configurations from
      * (g / pieces) * local size on, one per work-item. */
@@ -49,7 +49,8 @@ __kernel void tl_estimate(__global const tl_config *configs, __global const tl_r
         return;
     const __global tl_config *config = &configs[launch.config_first + c];
     tl_profile profile = tl_profile_at(launch.profile_kind, config->knot_count,
-                                       config->segment_count, profile_data + config->profile_first);
+                                       config->segment_count, profile_data + config->profile_first,
+                                       grid);
     tl_u32 piece_samples = tl_piece_samples(config->max_points, launch.loop_budget);
     /* Pieces past this configuration's last run no samples: an empty record. */
     tl_u64 begin =
@@ -109,6 +110,16 @@ __kernel void tl_philox_check(__global tl_u32 *out, tl_u32 k0, tl_u32 k1)
     for (int l = 0; l < TL_LANES; l++)
         for (int j = 0; j < 4; j++)
             out[4 * (i * TL_LANES + l) + j] = w[j][l];
+}
+
+/* The grid lookup for a test: out[i] is the trilinear value of the grid at box coordinates
+ * points[3i .. 3i + 2]. */
+__kernel void tl_grid_check(__global const float *grid, __global const tl_real *points,
+                            __global tl_real *out)
+{
+    size_t i = get_global_id(0);
+    tl_real p[3] = {points[3 * i], points[3 * i + 1], points[3 * i + 2]};
+    out[i] = tl_grid_trilinear(grid, p);
 }
 
 /* The chunk accumulator on given weights, for a test: lane l of the one work-item adds

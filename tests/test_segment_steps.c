@@ -150,7 +150,7 @@ static void measure(const struct estimator *e, chunk_function run_chunk, const s
     const struct config_class *c = classes[0].count ? &classes[0] : &classes[1];
     const tl_config *record = (const tl_config *)c->records;
     tl_profile profile = tl_profile_at(p->kind, record->knot_count, record->segment_count,
-                                       (const tl_real *)c->profile + record->profile_first);
+                                       (const tl_real *)c->profile + record->profile_first, NULL);
     const struct config_setup *config = &setup.configs[0];
     double scale = exp(config->log_scale), n = (double)CHUNKS * TL_CHUNK_SAMPLES;
     double steps = 0.0, step_squares = 0.0, mean = 0.0, mean_squares = 0.0, d[4] = {0.0};

@@ -99,6 +99,38 @@ static tl_u64 loop_budget(tl_u32 cap, int knot_count)
     return cap / 2u / per_round;
 }
 
+/* The largest buffer the device allocates; TRACKLAB_TEST_MAX_ALLOC (bytes), a test hook,
+ * stands in for it so that a test can refuse a small grid. */
+static cl_ulong largest_allocation(const struct cl_target *target)
+{
+    const char *hook = getenv("TRACKLAB_TEST_MAX_ALLOC");
+    if (hook)
+        return (cl_ulong)strtoull(hook, NULL, 10);
+    cl_ulong largest = 0;
+    CL_CHECK(clGetDeviceInfo(target->device, CL_DEVICE_MAX_MEM_ALLOC_SIZE, sizeof largest, &largest,
+                             NULL));
+    return largest;
+}
+
+/* The run's voxel grid on the device, or one dummy value for table lookups (OpenCL buffers
+ * cannot be empty). */
+static cl_mem grid_buffer(const struct device_runner *r)
+{
+    static const float dummy = 0.0f;
+    const struct run_definition *run = r->setup->run;
+    if (!run->grid)
+        return make_buffer(r->session.context, CL_MEM_READ_ONLY, sizeof dummy, &dummy);
+    size_t bytes = run->grid_values * sizeof *run->grid;
+    cl_ulong largest = largest_allocation(&r->target);
+    if ((cl_ulong)bytes > largest)
+        tl_usage_error("--lookup grid: the volume's %.0fx%.0fx%.0f voxels need %zu bytes on the "
+                       "device, beyond the largest allocation of %s (%llu bytes): give --lookup "
+                       "table",
+                       (double)run->grid[0], (double)run->grid[1], (double)run->grid[2], bytes,
+                       r->target.name, (unsigned long long)largest);
+    return make_buffer(r->session.context, CL_MEM_READ_ONLY, bytes, run->grid);
+}
+
 void device_runner_open(struct device_runner *r, const struct cl_target *target,
                         const struct run_setup *setup, const struct config_class classes[2],
                         const struct variant_request *request)
@@ -108,6 +140,7 @@ void device_runner_open(struct device_runner *r, const struct cl_target *target,
     r->setup = setup;
     r->classes = classes;
     cl_session_open(&r->session, target);
+    r->grid = grid_buffer(r);
     int measured = 0;
     for (int d = 0; d < 2; d++) {
         r->pieces[d] = 1;
@@ -142,6 +175,7 @@ void device_runner_close(struct device_runner *r)
     if (r->chunks)
         clReleaseMemObject(r->chunks);
     clReleaseMemObject(r->thresholds);
+    clReleaseMemObject(r->grid);
     free(r->host_chunks);
     cl_session_close(&r->session);
     memset(r, 0, sizeof *r);
@@ -212,6 +246,7 @@ static void launch(struct device_runner *r, int use_double, int first, int count
     CL_CHECK(clSetKernelArg(k->kernel, TL_ARG_THRESHOLDS, sizeof r->thresholds, &r->thresholds));
     CL_CHECK(clSetKernelArg(k->kernel, TL_ARG_CHUNKS, sizeof r->chunks, &r->chunks));
     CL_CHECK(clSetKernelArg(k->kernel, TL_ARG_LAUNCH, sizeof args, &args));
+    CL_CHECK(clSetKernelArg(k->kernel, TL_ARG_GRID, sizeof r->grid, &r->grid));
     /* Dimension 0: configurations, each work-group's `pieces` times over (tl_estimate). */
     size_t local[2] = {k->variant.local_size, 1};
     size_t global[2] = {((size_t)count + local[0] - 1) / local[0] * local[0] * (size_t)pieces,

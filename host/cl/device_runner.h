@@ -24,6 +24,7 @@ struct device_runner {
     tl_u64 loop_budget;                 /* the driver-loop rounds that leaves (tl_launch) */
     int pieces[2];                      /* work-items per chunk, by use_double */
     cl_mem thresholds;
+    cl_mem grid; /* grid lookups' voxels (a dummy value for table lookups) */
     cl_mem chunks;
     size_t chunk_capacity; /* records the chunk buffer holds */
     void *host_chunks;
@@ -31,7 +32,8 @@ struct device_runner {
     uint64_t launches;
 };
 
-/* Opens the device and builds the kernels the setup's classes need. */
+/* Opens the device and builds the kernels the setup's classes need. A run's voxel grid
+ * (grid lookups) beyond the device's largest allocation is a usage error naming both. */
 void device_runner_open(struct device_runner *r, const struct cl_target *target,
                         const struct run_setup *setup, const struct config_class classes[2],
                         const struct variant_request *request);

@@ -38,9 +38,9 @@ void HOST_REFERENCE_RUN(const struct run_setup *setup, const struct config_class
         uint64_t begin = sample_begin + (uint64_t)k * TL_CHUNK_SAMPLES;
         uint64_t rest = r->sample_end > begin ? r->sample_end - begin : 0;
         tl_u32 size = rest < TL_CHUNK_SAMPLES ? (tl_u32)rest : TL_CHUNK_SAMPLES;
-        tl_profile profile = tl_profile_at(setup->run->profile.kind, records[m].knot_count,
-                                           records[m].segment_count,
-                                           data + records[m].profile_first);
+        tl_u32 kind = r->grid ? TL_PROFILE_GRID : r->profile.kind;
+        tl_profile profile = tl_profile_at(kind, records[m].knot_count, records[m].segment_count,
+                                           data + records[m].profile_first, r->grid);
         run(&chunks[p], &records[m], &profile, setup->poisson.words, r->seed, r->stream,
             r->sampling, begin, size);
     }

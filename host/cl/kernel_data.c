@@ -21,11 +21,11 @@
     } while (0)
 
 /* Appends a profile's kernel values to the class's buffer; returns where they start. */
-static tl_u32 append_profile(struct config_class *c, const struct profile *p, size_t *capacity,
-                             tl_u32 *knots)
+static tl_u32 append_profile(struct config_class *c, const struct profile *p, int grid_lookup,
+                             size_t *capacity, tl_u32 *knots)
 {
     int values, count;
-    void *data = profile_kernel_data(p, c->use_double, &values, &count);
+    void *data = profile_kernel_data(p, c->use_double, grid_lookup, &values, &count);
     size_t size = c->use_double ? sizeof(double) : sizeof(float);
     if ((size_t)c->profile_values + (size_t)values > UINT32_MAX)
         tl_usage_error("the rays' profiles need more than 2^32 values: use a smaller --size");
@@ -60,15 +60,16 @@ void config_classes_build(struct config_class classes[2], const struct run_setup
          * their own ray. Empty rays run nothing and are in no class. */
         size_t capacity = 0;
         tl_u32 shared_first = 0, shared_knots = 0;
+        int grid = s->run->grid != NULL;
         if (!s->run->rays)
-            shared_first = append_profile(c, &s->run->profile, &capacity, &shared_knots);
+            shared_first = append_profile(c, &s->run->profile, grid, &capacity, &shared_knots);
         for (int i = 0; i < s->count; i++) {
             const struct config_setup *setup = &s->configs[i];
             if (setup->use_double != d || setup->empty)
                 continue;
             tl_u32 first = shared_first, knots = shared_knots;
             if (s->run->rays)
-                first = append_profile(c, setup->context.profile, &capacity, &knots);
+                first = append_profile(c, setup->context.profile, grid, &capacity, &knots);
             if (d)
                 FILL_RECORD((tl_config_f64 *)c->records + c->count, setup, double, first, knots);
             else
@@ -76,7 +77,7 @@ void config_classes_build(struct config_class classes[2], const struct run_setup
             c->members[c->count++] = i;
         }
         if (c->profile_values == 0) /* OpenCL buffers cannot be empty */
-            append_profile(c, &s->run->profile, &capacity, &shared_knots);
+            append_profile(c, &s->run->profile, grid, &capacity, &shared_knots);
     }
 }
 
@@ -163,7 +164,7 @@ tl_launch launch_template(const struct run_setup *s)
     launch.sample_end = s->run->sample_end;
     launch.seed = s->run->seed;
     launch.stream = s->run->stream;
-    launch.profile_kind = s->run->profile.kind;
+    launch.profile_kind = s->run->grid ? TL_PROFILE_GRID : s->run->profile.kind;
     launch.loop_budget = UINT64_MAX;
     launch.pieces = 1u;
     launch.loop_check = 2u;

@@ -227,6 +227,11 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "an image run's mu_c from the majorant grid's cell: 0, the mean of mu, (min + max)\n"
      "/ 2 or the minorant (default mean); advise searches it, a kind fixes it",
      ON(CMD_RENDER) | ON(CMD_SWEEP) | ON(CMD_ADVISE), NULL},
+    {OPT_LOOKUP, "--lookup", 0, "table|grid",
+     "how the kernels look a volume ray's mu up: in its knots (default; exact for the\n"
+     "views' axis-aligned rays) or trilinear in the voxel grid itself, as renderers do;\n"
+     "the closed forms use the knots either way",
+     ON(CMD_RENDER) | ON(CMD_BENCH), NULL},
     {OPT_CEILING, "--ceiling", 0, NULL,
      "time only the ceiling kernel (a lookup's irreducible work, every lane busy) and\n"
      "print its lookups/s; every bench prints it beside the estimator's kernel",

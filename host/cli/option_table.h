@@ -79,6 +79,7 @@ enum option_id {
     OPT_MAJORANT_GRID,
     OPT_MAJORANT_SCALE,
     OPT_CONTROL,
+    OPT_LOOKUP,
     OPT_FIXED_COUNT,
     /* then one per estimator parameter name, in registry order of first use */
 };

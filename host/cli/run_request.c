@@ -373,6 +373,17 @@ static void set_kernel_requests(struct run_request *r, const struct parsed_args 
     r->device_spec = args->value[OPT_DEVICE];
 }
 
+/* --lookup grid: the volume's voxels for the kernels (volume_requested has checked that
+ * there is a volume). */
+static void set_lookup(struct run_request *r, const struct parsed_args *args)
+{
+    static const char *const lookups[] = {"table", "grid", NULL};
+    if (!args->value[OPT_LOOKUP] || parse_choice("--lookup", args->value[OPT_LOOKUP], lookups) == 0)
+        return;
+    r->grid = volume_request_grid(args, &r->run.grid_values);
+    r->run.grid = r->grid;
+}
+
 static void build_run(struct run_request *r, const struct parsed_args *args)
 {
     struct run_definition *run = &r->run;
@@ -411,6 +422,7 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
          args->command == CMD_ADVISE) &&
         !args->value[OPT_RAY]) {
         build_image_run(r, args);
+        set_lookup(r, args);
         return;
     }
     if (volume_requested(args)) {
@@ -424,6 +436,7 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
                                ? parse_transmittance(args->value[OPT_TRANSMITTANCE])
                                : 0.0);
         build_run(r, args);
+        set_lookup(r, args);
         return;
     }
     const char *profile = args->value[OPT_PROFILE] ? args->value[OPT_PROFILE] : d->profile;
@@ -438,9 +451,9 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
 
 void run_request_resume(struct run_request *r, const struct parsed_args *args, const char *path)
 {
-    static const int run_options[] = {OPT_ESTIMATOR, OPT_TRANSMITTANCE, OPT_SIZE,
-                                      OPT_SEED,      OPT_STREAM,        OPT_SAMPLING,
-                                      OPT_PRECISION, OPT_TILE,          OPT_SAMPLE_RANGE};
+    static const int run_options[] = {OPT_ESTIMATOR,    OPT_TRANSMITTANCE, OPT_SIZE,      OPT_SEED,
+                                      OPT_STREAM,       OPT_SAMPLING,      OPT_PRECISION, OPT_TILE,
+                                      OPT_SAMPLE_RANGE, OPT_LOOKUP};
     const struct option_spec *table;
     int count = option_table(&table);
     for (int i = 0; i < count; i++) {
@@ -495,5 +508,8 @@ void run_request_free(struct run_request *r)
 {
     profile_free(&r->run.profile);
     image_medium_free(&r->image);
+    free(r->grid);
+    r->grid = NULL;
     r->run.rays = NULL;
+    r->run.grid = NULL;
 }

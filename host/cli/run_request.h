@@ -12,6 +12,7 @@
 struct run_request {
     struct run_definition run;
     struct image_medium image; /* an image run's rays (run.rays) */
+    float *grid;               /* --lookup grid's voxels (run.grid) */
     const char *device_spec;
     struct variant_request variant;
     int fixed_chunks; /* --batch */

@@ -4,6 +4,7 @@
 #include "core/fail.h"
 #include "core/text.h"
 #include "io/output_files.h"
+#include "volume/device_grid.h"
 #include "volume/majorant_grid.h"
 #include "volume/volume_source.h"
 #include "volume/volume_view.h"
@@ -16,7 +17,8 @@
 int volume_requested(const struct parsed_args *args)
 {
     static const int needs_volume[] = {
-        OPT_VIEW, OPT_RAY, OPT_DENSITY_SCALE, OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL};
+        OPT_VIEW,           OPT_RAY,     OPT_DENSITY_SCALE, OPT_MAJORANT_GRID,
+        OPT_MAJORANT_SCALE, OPT_CONTROL, OPT_LOOKUP};
     if (args->value[OPT_VOLUME]) {
         if (args->value[OPT_PROFILE])
             tl_usage_error("--volume and --profile both name the medium: give one of them");
@@ -75,6 +77,24 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
     volume_view_init(view, volume, "--view", view_text);
 }
 
+/* The ray's line in the grid's box coordinates, z in [0, 1] for its t, and the unit that
+ * turns the trilinear value into the profile's g (the knots' units: world values times the
+ * ray's length). */
+static struct profile_line ray_line(const struct volume *volume, const struct volume_view *view,
+                                    double u, double w)
+{
+    struct volume_ray ray = volume_view_ray(view, u, w);
+    double o[3], d[3];
+    volume_ray_to_index(volume, &ray, o, d);
+    struct profile_line line;
+    line.unit = volume->density_scale * fabs(ray.direction[view->axis]);
+    for (int a = 0; a < 3; a++) {
+        line.origin[a] = o[a] + ray.t0 * d[a] - volume->lo[a];
+        line.direction[a] = (ray.t1 - ray.t0) * d[a];
+    }
+    return line;
+}
+
 /* The profile of the view's ray through (u, w). */
 static void ray_profile(const struct parsed_args *args, const struct volume *volume,
                         const struct volume_view *view, double u, double w, struct profile *profile)
@@ -86,6 +106,7 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
              args->value[OPT_VOLUME], args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", u, w,
              volume->density_scale);
     profile_from_knots(profile, name, z, mu, knots);
+    profile->line = ray_line(volume, view, u, w);
     free(z);
     free(mu);
 }
@@ -178,6 +199,7 @@ static int segment_ray(const struct volume *volume, const struct volume_view *vi
     int knots =
         knots_with_boundaries(plain->knot_z, plain->knot_g, plain->knot_count, b, m, &z, &mu);
     profile_from_knots(ray, plain->name, z, mu, knots);
+    ray->line = plain->line;
     if (plain->scale != 1.0)
         profile_set_scale(ray, plain->scale);
     profile_set_segments(ray, m, b, zero, zero + m);
@@ -265,6 +287,17 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
         (*profiles)[count++] = *p;
     }
     return count;
+}
+
+float *volume_request_grid(const struct parsed_args *args, size_t *values)
+{
+    struct volume volume;
+    struct volume_view view;
+    double u, w;
+    open_view(args, &volume, &view, &u, &w);
+    float *grid = device_grid_build(&volume, values);
+    volume_free(&volume);
+    return grid;
 }
 
 /* One cell over the whole support (a grid of 1): its majorant (scale x the largest voxel)

@@ -22,6 +22,10 @@ void volume_request_profile(const struct parsed_args *args, struct profile *prof
 int volume_request_image(const struct parsed_args *args, int width, int height,
                          struct profile **profiles, int *empty, double densest[2], double **points);
 
+/* The volume's voxels as grid lookups read them (volume/device_grid.h), malloc'd; *values
+ * gets their count. The rays' profiles hold their lines through it (profile.line). */
+float *volume_request_grid(const struct parsed_args *args, size_t *values);
+
 /* --ray's point (u, v) (default 0.5,0.5). */
 void volume_request_ray_point(const struct parsed_args *args, double point[2]);
 

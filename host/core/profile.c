@@ -397,12 +397,15 @@ void profile_from_knots(struct profile *p, const char *name, const double *z, co
     profile_set_scale(p, 1.0);
 }
 
-void *profile_kernel_data(const struct profile *p, int double_precision, int *values, int *knots)
+void *profile_kernel_data(const struct profile *p, int double_precision, int grid_lookup,
+                          int *values, int *knots)
 {
     static const double dummy_z[2] = {0.0, 1.0}, dummy_g[2] = {1.0, 1.0};
     int table = p->kind == TL_PROFILE_TABLE;
-    int count = table ? p->knot_count : 2, m = p->segment_count;
-    const double *z = table ? p->knot_z : dummy_z, *g = table ? p->knot_g : dummy_g;
+    int count = grid_lookup ? 3 : table ? p->knot_count : 2, m = p->segment_count;
+    const double *z = grid_lookup ? p->line.origin : table ? p->knot_z : dummy_z;
+    const double *g = grid_lookup ? p->line.direction : table ? p->knot_g : dummy_g;
+    double scale = grid_lookup ? p->scale * p->line.unit : p->scale;
     size_t element = double_precision ? sizeof(double) : sizeof(float);
     int total = 1 + 2 * count + (m ? 3 * m + 1 : 0);
     unsigned char *buffer = malloc((size_t)total * element);
@@ -413,7 +416,7 @@ void *profile_kernel_data(const struct profile *p, int double_precision, int *va
     const struct {
         const double *values;
         int count;
-    } runs[] = {{&p->scale, 1},       {z, count},
+    } runs[] = {{&scale, 1},          {z, count},
                 {g, count},           {p->segment_z, m ? m + 1 : 0},
                 {p->segment_rate, m}, {p->segment_control, m}};
     int at = 0;

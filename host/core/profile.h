@@ -12,6 +12,14 @@
 /* Tables with at most this many knots are written out in full into the outputs' metadata. */
 #define PROFILE_SMALL_TABLE 64
 
+/* A volume ray's line through the voxel grid, for grid lookups (--lookup grid): the shape
+ * g(z) is unit times the grid's trilinear value at origin + z direction, in box coordinates
+ * (the box's first voxel at 0); the knots give the same g exactly (rays along an index
+ * axis). unit 0: the profile is no volume ray. */
+struct profile_line {
+    double unit, origin[3], direction[3];
+};
+
 struct profile {
     char name[256]; /* built-in name, or the CSV file's path */
     tl_u32 kind;    /* TL_PROFILE_* */
@@ -41,6 +49,7 @@ struct profile {
      * any majorant and control on them are sums over the segments. */
     int segment_count;
     double *segment_z, *segment_rate, *segment_control, *segment_stats;
+    struct profile_line line;
 };
 
 int profile_builtin_count(void);
@@ -67,10 +76,11 @@ double profile_shape(const struct profile *profile, double z);
 double profile_eval(const struct profile *profile, double z);
 
 /* The buffer the kernel reads ([scale, z_0 .. z_n-1, g_0 .. g_n-1], a dummy pair of knots
- * for built-ins, since OpenCL buffers cannot be empty) in float or double. Returns the
- * number of values; *knots gets the knot count. free() the buffer. */
-void *profile_kernel_data(const struct profile *profile, int double_precision, int *values,
-                          int *knots);
+ * for built-ins, since OpenCL buffers cannot be empty) in float or double; with grid_lookup
+ * (a volume ray's line), TL_PROFILE_GRID's three: the line's origin and direction. Returns
+ * the number of values; *knots gets the knot count. free() the buffer. */
+void *profile_kernel_data(const struct profile *profile, int double_precision, int grid_lookup,
+                          int *values, int *knots);
 
 /* A built-in's shape g(z) as a formula ("z", "exp(-5 z)"), NULL for a table. */
 const char *profile_shape_formula(const struct profile *profile);

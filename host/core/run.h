@@ -22,7 +22,13 @@ struct run_definition {
      * ix], and every parameter is fixed; a ray of zero depth is empty (T = 1, nothing to
      * run). NULL for a plane run, where every configuration sees `profile`. */
     struct profile *rays;
-    char image_choice[96]; /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
+    /* Grid lookups (--lookup grid): the kernels look mu up in the volume's voxels
+     * (kernels/tl_profile.h's grid layout, grid_values floats) along each ray's line
+     * (profile.line) in place of its knots; NULL for table lookups. The closed forms use
+     * the knots either way. */
+    const float *grid;
+    size_t grid_values;
+    char image_choice[96];       /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
     double target_transmittance; /* 0 where the profile's own values are kept */
     unsigned sampling;
     enum precision_policy precision;
@@ -34,7 +40,7 @@ struct run_definition {
 
 /* One configuration, host side. */
 struct config_setup {
-    int index; /* in the whole plane: iy * width + ix */
+    int index;                        /* in the whole plane: iy * width + ix */
     struct estimator_context context; /* its medium */
     int empty;                        /* its ray meets no density: T = 1 exactly, not run */
     double params[ESTIMATOR_MAX_PARAMS];
@@ -52,7 +58,7 @@ struct config_setup {
 struct run_setup {
     const struct run_definition *run;
     struct estimator_context context; /* the run's profile (an image run's densest ray) */
-    int count; /* configurations of the tile, row by row */
+    int count;                        /* configurations of the tile, row by row */
     struct config_setup *configs;
     struct poisson_tables poisson;
     int double_count;
