@@ -173,6 +173,8 @@ function(tracklab_volume_test name)
 endfunction()
 tracklab_volume_test(test_volume_ray)
 tracklab_volume_test(test_majorant_grid)
+# Grid lookups on the device and in the host's C build against the host's trilinear values.
+tracklab_volume_test(test_grid_device)
 add_executable(volume_probe volume_probe.c)
 target_link_libraries(volume_probe PRIVATE tracklab_volume)
 add_executable(volume_fixtures volume_fixtures.cpp)
