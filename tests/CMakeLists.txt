@@ -203,6 +203,9 @@ endif()
 tracklab_script_test(volume_ray volume_ray.sh $<TARGET_FILE:check_plane>)
 # Image runs of every estimator on a built-in: the statistics, the EXR, bad input.
 tracklab_script_test(volume_image volume_image.sh $<TARGET_FILE:check_plane>)
+# Grid lookups (--lookup grid): on a .nvdb, image and --ray runs' statistics, bad input.
+tracklab_script_test(grid_lookup grid_lookup.sh $<TARGET_FILE:check_plane>
+                     $<TARGET_FILE:test_grid_device> $<TARGET_FILE:volume_fixtures>)
 # The sweep over estimators, majorant grids and controls of an image.
 tracklab_script_test(sweep sweep.sh)
 

@@ -112,6 +112,20 @@ static cl_ulong largest_allocation(const struct cl_target *target)
     return largest;
 }
 
+void device_runner_check_grid(const struct cl_target *target, const struct run_definition *run)
+{
+    if (!run->grid)
+        return;
+    size_t bytes = run->grid_values * sizeof *run->grid;
+    cl_ulong largest = largest_allocation(target);
+    if ((cl_ulong)bytes > largest)
+        tl_usage_error("--lookup grid: the volume's %.0fx%.0fx%.0f voxels need %zu bytes on the "
+                       "device, beyond the largest allocation of device [%d] %s (%llu bytes): "
+                       "give --lookup table",
+                       (double)run->grid[0], (double)run->grid[1], (double)run->grid[2], bytes,
+                       target->index, target->name, (unsigned long long)largest);
+}
+
 /* The run's voxel grid on the device, or one dummy value for table lookups (OpenCL buffers
  * cannot be empty). */
 static cl_mem grid_buffer(const struct device_runner *r)
@@ -120,15 +134,9 @@ static cl_mem grid_buffer(const struct device_runner *r)
     const struct run_definition *run = r->setup->run;
     if (!run->grid)
         return make_buffer(r->session.context, CL_MEM_READ_ONLY, sizeof dummy, &dummy);
-    size_t bytes = run->grid_values * sizeof *run->grid;
-    cl_ulong largest = largest_allocation(&r->target);
-    if ((cl_ulong)bytes > largest)
-        tl_usage_error("--lookup grid: the volume's %.0fx%.0fx%.0f voxels need %zu bytes on the "
-                       "device, beyond the largest allocation of %s (%llu bytes): give --lookup "
-                       "table",
-                       (double)run->grid[0], (double)run->grid[1], (double)run->grid[2], bytes,
-                       r->target.name, (unsigned long long)largest);
-    return make_buffer(r->session.context, CL_MEM_READ_ONLY, bytes, run->grid);
+    device_runner_check_grid(&r->target, run);
+    return make_buffer(r->session.context, CL_MEM_READ_ONLY, run->grid_values * sizeof *run->grid,
+                       run->grid);
 }
 
 void device_runner_open(struct device_runner *r, const struct cl_target *target,

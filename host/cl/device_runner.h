@@ -32,12 +32,16 @@ struct device_runner {
     uint64_t launches;
 };
 
-/* Opens the device and builds the kernels the setup's classes need. A run's voxel grid
- * (grid lookups) beyond the device's largest allocation is a usage error naming both. */
+/* Opens the device and builds the kernels the setup's classes need. */
 void device_runner_open(struct device_runner *r, const struct cl_target *target,
                         const struct run_setup *setup, const struct config_class classes[2],
                         const struct variant_request *request);
 void device_runner_close(struct device_runner *r);
+
+/* A run's voxel grid (grid lookups) beyond the device's largest allocation is a usage error
+ * naming both (device_runner_open checks it too); checked before anything is printed or
+ * written. */
+void device_runner_check_grid(const struct cl_target *target, const struct run_definition *run);
 
 /* Runs chunks [0, chunk_count) from sample_begin for class members [first, first + count)
  * and writes their moments (member-major). Splits into several launches where the chunk

@@ -214,6 +214,7 @@ void render_job_dry_run(const struct render_job *job, const struct cl_target *ta
     int has_fp64 = 1;
     for (int i = 0; i < count; i++) {
         cl_check_variant_request(&targets[i], &request->variant);
+        device_runner_check_grid(&targets[i], run);
         has_fp64 &= targets[i].has_fp64;
     }
     struct run_setup setup;
@@ -279,8 +280,10 @@ void render_job_run(const struct render_job *job, const struct cl_target *target
     int has_fp64 = 1;
     for (int i = 0; i < count; i++)
         has_fp64 &= targets[i].has_fp64;
-    for (int i = 0; i < count; i++)
+    for (int i = 0; i < count; i++) {
         cl_check_variant_request(&targets[i], &request->variant);
+        device_runner_check_grid(&targets[i], run);
+    }
     struct time_split split = {.start = monotonic_seconds()};
     struct run_setup setup;
     run_setup_build(&setup, run, has_fp64);

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Grid lookups (--lookup grid: the kernels look mu up trilinear in the voxel grid along each
+# ray's line, not in its knots): the lookups themselves on a NanoVDB file against the host's
+# trilinear values (test_grid_device); image and --ray runs on every built-in, the .nvdb and
+# other views, their statistics against the closed forms (tests/check_plane.c), which are
+# the knots' and exact for these axis-aligned rays; their means against table lookups of
+# other random numbers within statistics; and bad input.
+#   grid_lookup.sh TRACKLAB CHECK_PLANE TEST_GRID_DEVICE VOLUME_FIXTURES
+. "$(dirname "$0")/lib.sh"
+check_plane=$1 grid_device=$2 fixtures=$3
+cd "$WORK" || exit 1
+
+# The cloud as OpenVDB wrote it, converted to NanoVDB by the library's own converter.
+"$TRACKLAB" volumes make cloud --out cloud.vdb && "$fixtures" nanovdb cloud.vdb density cloud.nvdb &&
+    "$grid_device" cloud.nvdb >device.log 2>&1 && pass ||
+    fail "grid lookups on cloud.nvdb: $(tail -n 3 device.log)"
+
+# plane_checks NAME ARGS...: a render with grid lookups whose every check_plane check passes
+# (means against the closed forms, costs, variances), and the outputs saying so.
+plane_checks() {
+    local name=$1
+    shift
+    if "$TRACKLAB" render -q --lookup grid "$@" --csv "$name.csv" &&
+        [ "$(csv_meta "$name.csv" lookup)" = grid ] &&
+        "$check_plane" "$name.csv" >check.log 2>&1; then
+        pass
+    else
+        fail "--lookup grid $*: $(tail -n 3 check.log 2>/dev/null)"
+    fi
+}
+for volume in sphere cloud slab cloud.nvdb; do
+    plane_checks "image-$volume" --volume "$volume" --density-scale 3 --size 8x8 --samples 20000 \
+        --seed 9
+done
+plane_checks view-x --volume cloud --view -x --density-scale 3 --size 6x6 --samples 20000
+plane_checks view-y --volume cloud --view +y --size 6x6 --samples 20000 --estimator delta
+plane_checks segments --volume cloud --density-scale 3 --size 4x4 --samples 50000 \
+    --majorant-grid 16 --control mean
+plane_checks ray --volume cloud --ray 0.5,0.5 --size 4x4 --samples 20000
+plane_checks ray-transmittance --volume slab --ray 0.3,0.6 --transmittance 0.2 --size 4x4 \
+    --samples 20000 --sampling poisson
+
+# Grid and table lookups of independent random numbers (other seeds) agree pixel by pixel:
+# |z| of the difference of means within 4.5 standard errors, a two-sided tail of 7e-6 per
+# pixel (under 5e-4 over the image's 64).
+"$TRACKLAB" render -q --lookup grid --volume cloud --density-scale 3 --size 8x8 --samples 20000 \
+    --seed 5 --csv grid.csv &&
+    "$TRACKLAB" render -q --volume cloud --density-scale 3 --size 8x8 --samples 20000 --seed 6 \
+        --csv table.csv &&
+    python3 -c 'import csv, math, sys
+def rows(path):
+    return list(csv.DictReader(l for l in open(path) if l[0] != "#"))
+grid, table = rows(sys.argv[1]), rows(sys.argv[2])
+assert len(grid) == len(table) == 64
+run = 0
+for g, t in zip(grid, table):
+    assert (g["ix"], g["iy"]) == (t["ix"], t["iy"])
+    n = float(g["samples"])
+    se = math.sqrt((float(g["variance"]) + float(t["variance"])) / n)
+    if se == 0.0:
+        assert g["mean"] == t["mean"] == "1", (g, t)  # rays that meet no density
+        continue
+    run += 1
+    z = (float(g["mean"]) - float(t["mean"])) / se
+    assert abs(z) <= 4.5, (g["ix"], g["iy"], g["mean"], t["mean"], z)
+assert run > 20, run' grid.csv table.csv && pass || fail "grid and table lookups' means differ"
+
+# Bad input: a grid beyond the device's largest allocation (a test limit in its place), the
+# option without a volume, an unknown word, and --resume (which takes the run from its file).
+TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 \
+    "the volume's 64x64x64 voxels need 1048592 bytes on the device, beyond the largest allocation" \
+    -- render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
+TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 "(1000 bytes): give --lookup table" -- \
+    render --volume cloud --ray 0.5,0.5 --size 4x4 --samples 1000 --lookup grid --csv x.csv
+expect_status 2 "--lookup is an option of a volume's medium: give --volume" -- \
+    render --profile bump --lookup grid --csv x.csv
+expect_status 2 "--lookup 'trilinear' must be one of table, grid" -- \
+    render --volume cloud --lookup trilinear --csv x.csv
+expect_status 2 "takes the run from the file: drop --lookup" -- \
+    render --resume "$WORK/none.tlp" --lookup grid --csv x.csv
+finish
