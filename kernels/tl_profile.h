@@ -21,8 +21,10 @@
 
 /* The voxel grid of grid lookups, one float buffer: TL_GRID_HEADER values, the first three
  * the box's voxel counts n0, n1, n2 (whole numbers, exact in float), then the voxels dense,
- * x fastest: voxel (i, j, k) of the box at [TL_GRID_HEADER + (k n1 + j) n0 + i]. Outside
- * the box every voxel is 0 (the volume's background). */
+ * x fastest, inside a border of zeros (the volume's background) one voxel wide below each
+ * axis and two above: voxel (i, j, k) of the box, -1 <= i <= n0 + 1 and so on, at
+ * [TL_GRID_HEADER + ((k + 1) (n1 + 3) + j + 1) (n0 + 3) + i + 1]. Every cell of the support
+ * then reads its eight corners without a bounds check. */
 #define TL_GRID_HEADER 4u
 
 /* mu(z) = scale * g(z); for a table, g interpolates the knots. The device reads scale and
@@ -124,26 +126,19 @@ TL_FUNC tl_real tl_table_eval(const tl_profile *p, tl_real z)
     return p->knot_g[lo] + t * (p->knot_g[lo + 1] - p->knot_g[lo]);
 }
 
-/* The grid's voxel at box coordinates (i, j, k), 0 outside the box. */
-TL_FUNC tl_real tl_grid_voxel(TL_GLOBAL const float *grid, const int n[3], int i, int j, int k)
-{
-    if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2])
-        return (tl_real)0;
-    return (tl_real)
-        grid[TL_GRID_HEADER + ((size_t)k * (size_t)n[1] + (size_t)j) * (size_t)n[0] + (size_t)i];
-}
-
 /* Trilinear interpolation of the voxels at box coordinates p (voxel centres at whole
  * numbers), as volume_mu_index computes it on the host. p is clamped into [-1, n], where the
- * support ends (outside it every corner is 0), so that the conversion to int is defined. */
+ * support ends (outside it every corner is 0), which keeps its corners in the border. */
 TL_FUNC tl_real tl_grid_trilinear(TL_GLOBAL const float *grid, const tl_real p[3])
 {
-    int n[3] = {(int)grid[0], (int)grid[1], (int)grid[2]}, c[3];
+    int n[3] = {(int)grid[0], (int)grid[1], (int)grid[2]};
+    size_t stride[3] = {1u, (size_t)n[0] + 3u, ((size_t)n[0] + 3u) * ((size_t)n[1] + 3u)};
+    size_t base = TL_GRID_HEADER;
     tl_real f[3];
     for (int a = 0; a < 3; a++) {
         tl_real x = TL_FMAX(TL_FMIN(p[a], (tl_real)n[a]), (tl_real)-1);
         tl_real low = floor(x);
-        c[a] = (int)low;
+        base += (size_t)((int)low + 1) * stride[a];
         f[a] = x - low;
     }
     tl_real value = (tl_real)0;
@@ -151,7 +146,8 @@ TL_FUNC tl_real tl_grid_trilinear(TL_GLOBAL const float *grid, const tl_real p[3
         int dx = corner & 1, dy = corner >> 1 & 1, dz = corner >> 2;
         tl_real w = (dx ? f[0] : (tl_real)1 - f[0]) * (dy ? f[1] : (tl_real)1 - f[1]) *
                     (dz ? f[2] : (tl_real)1 - f[2]);
-        value += w * tl_grid_voxel(grid, n, c[0] + dx, c[1] + dy, c[2] + dz);
+        value +=
+            w * (tl_real)grid[base + (size_t)dx + (size_t)dy * stride[1] + (size_t)dz * stride[2]];
     }
     return value;
 }

@@ -68,7 +68,7 @@ assert run > 20, run' grid.csv table.csv && pass || fail "grid and table lookups
 # Bad input: a grid beyond the device's largest allocation (a test limit in its place), the
 # option without a volume, an unknown word, and --resume (which takes the run from its file).
 TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 \
-    "the volume's 64x64x64 voxels need 1048592 bytes on the device, beyond the largest allocation" \
+    "the volume's 64x64x64 voxels need 1203068 bytes on the device, beyond the largest allocation" \
     -- render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
 TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 "(1000 bytes): give --lookup table" -- \
     render --volume cloud --ray 0.5,0.5 --size 4x4 --samples 1000 --lookup grid --csv x.csv

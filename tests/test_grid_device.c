@@ -142,8 +142,8 @@ static void check_volume(const struct cl_target *target, struct volume *v)
 {
     size_t grid_values;
     float *grid = device_grid_build(v, &grid_values);
-    CHECK(grid_values == TL_GRID_HEADER + volume_voxel_count(v), "%s: %zu grid values", v->name,
-          grid_values);
+    size_t padded = (size_t)(v->n[0] + 3) * (size_t)(v->n[1] + 3) * (size_t)(v->n[2] + 3);
+    CHECK(grid_values == TL_GRID_HEADER + padded, "%s: %zu grid values", v->name, grid_values);
     double *points = malloc(3 * POINTS * sizeof *points), *values = malloc(POINTS * sizeof *values);
     random_points(v, points);
     host_values(grid, points, values);

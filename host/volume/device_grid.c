@@ -9,14 +9,20 @@
 
 float *device_grid_build(const struct volume *v, size_t *values)
 {
-    size_t voxels = volume_voxel_count(v);
-    *values = TL_GRID_HEADER + voxels;
-    float *grid = malloc(*values * sizeof *grid);
+    size_t m[3];
+    for (int a = 0; a < 3; a++)
+        m[a] = (size_t)v->n[a] + 3u; /* the border: one voxel below, two above */
+    *values = TL_GRID_HEADER + m[0] * m[1] * m[2];
+    float *grid = calloc(*values, sizeof *grid);
     if (!grid)
         tl_runtime_error("out of memory for the device's copy of %dx%dx%d voxels", v->n[0], v->n[1],
                          v->n[2]);
-    for (unsigned a = 0; a < TL_GRID_HEADER; a++)
-        grid[a] = a < 3 ? (float)v->n[a] : 0.0f;
-    memcpy(grid + TL_GRID_HEADER, v->data, voxels * sizeof *grid);
+    for (int a = 0; a < 3; a++)
+        grid[a] = (float)v->n[a];
+    for (size_t k = 0; k < (size_t)v->n[2]; k++)
+        for (size_t j = 0; j < (size_t)v->n[1]; j++)
+            memcpy(grid + TL_GRID_HEADER + ((k + 1) * m[1] + j + 1) * m[0] + 1,
+                   v->data + (k * (size_t)v->n[1] + j) * (size_t)v->n[0],
+                   (size_t)v->n[0] * sizeof *grid);
     return grid;
 }

@@ -1,7 +1,7 @@
 /* A volume's voxels in the layout the kernels' grid lookups read (kernels/tl_profile.h,
- * TL_GRID_HEADER): the box's voxel counts, then the voxels dense, x fastest. Dense, since
- * the host already holds the box dense and every volume the project loads fits a device's
- * largest allocation whole; a larger one is refused where the device is opened. */
+ * TL_GRID_HEADER): the box's voxel counts, then the voxels dense, x fastest, in a border of
+ * zeros. Dense, as the host holds the box; one beyond the device's largest allocation is
+ * refused (device_runner_check_grid). */
 #ifndef TL_VOLUME_DEVICE_GRID_H
 #define TL_VOLUME_DEVICE_GRID_H
 
