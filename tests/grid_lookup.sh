@@ -40,6 +40,18 @@ plane_checks ray --volume cloud --ray 0.5,0.5 --size 4x4 --samples 20000
 plane_checks ray-transmittance --volume slab --ray 0.3,0.6 --transmittance 0.2 --size 4x4 \
     --samples 20000 --sampling poisson
 
+# The same on Mesa's rusticl (llvmpipe: one lane, no fp64), where it is installed.
+if RUSTICL_ENABLE=llvmpipe "$TRACKLAB" devices 2>/dev/null | grep -q "llvmpipe.*fp64 no"; then
+    if RUSTICL_ENABLE=llvmpipe TRACKLAB_TEST_DEVICE=llvmpipe "$grid_device" cloud.nvdb \
+        >device.log 2>&1; then
+        pass
+    else
+        fail "grid lookups on rusticl: $(tail -n 3 device.log)"
+    fi
+    RUSTICL_ENABLE=llvmpipe plane_checks rusticl --device llvmpipe --volume cloud \
+        --density-scale 3 --size 6x6 --samples 20000
+fi
+
 # Grid and table lookups of independent random numbers (other seeds) agree pixel by pixel:
 # |z| of the difference of means within 4.5 standard errors, a two-sided tail of 7e-6 per
 # pixel (under 5e-4 over the image's 64).

@@ -69,7 +69,8 @@ static void device_values(const struct cl_target *target, int use_double, const 
 {
     struct cl_session session;
     cl_session_open(&session, target);
-    cl_program program = test_program(&session, target, use_double, TL_ACCUMULATE_DOUBLE, 1);
+    int sums = target->has_fp64 ? TL_ACCUMULATE_DOUBLE : TL_ACCUMULATE_FLOAT_FLOAT;
+    cl_program program = test_program(&session, target, use_double, sums, 1);
     cl_int status;
     cl_kernel kernel = clCreateKernel(program, "tl_grid_check", &status);
     CL_CHECK(status);
