@@ -20,10 +20,11 @@
  * lanes' weights to out[i]. */
 __kernel void tl_ceiling(__global tl_real *out, __global const tl_real *profile_data,
                          tl_u32 profile_kind, tl_u32 knot_count, tl_u32 blocks, tl_real step,
-                         tl_real mu_c, tl_u32 flights, tl_u32 seed)
+                         tl_real mu_c, tl_u32 flights, tl_u32 seed,
+                         __global const float *grid)
 {
     tl_u32 item = (tl_u32)get_global_id(0);
-    tl_profile profile = tl_profile_at(profile_kind, knot_count, 0u, profile_data, 0);
+    tl_profile profile = tl_profile_at(profile_kind, knot_count, 0u, profile_data, grid);
     tl_vuint sample = item * (tl_u32)TL_LANES + TL_LANE_INDEX;
     tl_vreal x = (tl_real)0, weight = (tl_real)1, total = (tl_real)0;
     for (tl_u32 block = 0; block < blocks; block++) {

@@ -34,7 +34,7 @@ void ceiling_measure(struct device_runner *r, int use_double, int repeat, double
      * values change no operation, only the numbers. */
     double step = 0.5 / (run->profile.mu_max > 0.0 ? run->profile.mu_max : 1.0);
     double mu_c = run->profile.depth;
-    tl_u32 kind = run->profile.kind, knots = (tl_u32)c->knot_count;
+    tl_u32 kind = run->grid ? TL_PROFILE_GRID : run->profile.kind, knots = (tl_u32)c->knot_count;
     tl_u32 flights = run->sampling == TL_SAMPLING_TRACKING, seed = run->seed;
     float step_f = (float)step, mu_c_f = (float)mu_c;
     CL_CHECK(clSetKernelArg(kernel, 0, sizeof sums, &sums));
@@ -45,6 +45,7 @@ void ceiling_measure(struct device_runner *r, int use_double, int repeat, double
     CL_CHECK(clSetKernelArg(kernel, 6, value, use_double ? (void *)&mu_c : (void *)&mu_c_f));
     CL_CHECK(clSetKernelArg(kernel, 7, sizeof flights, &flights));
     CL_CHECK(clSetKernelArg(kernel, 8, sizeof seed, &seed));
+    CL_CHECK(clSetKernelArg(kernel, 9, sizeof r->grid, &r->grid));
 
     /* A first run pays for any lazy compilation; the next ones size the timed runs. */
     tl_u32 blocks = 64;
