@@ -78,7 +78,8 @@ for g, t in zip(grid, table):
 assert run > 20, run' grid.csv table.csv && pass || fail "grid and table lookups' means differ"
 
 # Bad input: a grid beyond the device's largest allocation (a test limit in its place), the
-# option without a volume, an unknown word, and --resume (which takes the run from its file).
+# option without a volume, an unknown word, partial results (which do not record the lookup)
+# and --resume (which takes the run from its file).
 TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 \
     "the volume's 64x64x64 voxels need 1203068 bytes on the device, beyond the largest allocation" \
     -- render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
@@ -88,6 +89,10 @@ expect_status 2 "--lookup is an option of a volume's medium: give --volume" -- \
     render --profile bump --lookup grid --csv x.csv
 expect_status 2 "--lookup 'trilinear' must be one of table, grid" -- \
     render --volume cloud --lookup trilinear --csv x.csv
+expect_status 2 "--checkpoint is not available with --lookup grid yet" -- \
+    render --volume cloud --ray 0.5,0.5 --lookup grid --checkpoint c.tlp --csv x.csv
+expect_status 2 "--partial is not available with --lookup grid yet" -- \
+    render --volume cloud --ray 0.5,0.5 --lookup grid --partial p.tlp
 expect_status 2 "takes the run from the file: drop --lookup" -- \
     render --resume "$WORK/none.tlp" --lookup grid --csv x.csv
 finish

@@ -378,8 +378,15 @@ static void set_kernel_requests(struct run_request *r, const struct parsed_args 
 static void set_lookup(struct run_request *r, const struct parsed_args *args)
 {
     static const char *const lookups[] = {"table", "grid", NULL};
+    static const int unrecorded[] = {OPT_PARTIAL, OPT_CHECKPOINT, OPT_SNAPSHOTS};
     if (!args->value[OPT_LOOKUP] || parse_choice("--lookup", args->value[OPT_LOOKUP], lookups) == 0)
         return;
+    /* A partial result does not record the lookup, so a resume or merge would mix them. */
+    for (size_t i = 0; i < sizeof unrecorded / sizeof unrecorded[0]; i++)
+        if (args->value[unrecorded[i]])
+            tl_usage_error("%s is not available with --lookup grid yet (partial results do not "
+                           "record the lookup): drop it, or give --lookup table",
+                           option_name(unrecorded[i]));
     r->grid = volume_request_grid(args, &r->run.grid_values);
     r->run.grid = r->grid;
 }
