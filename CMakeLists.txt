@@ -118,6 +118,7 @@ add_library(tracklab_core STATIC
   host/cl/cl_device.c
   host/cl/cl_status.c
   host/cl/device_runner.c
+  host/cl/grid_bricks.c
   host/cl/host_reference.c
   host/cl/host_reference_f32.c
   host/cl/host_reference_f64.c

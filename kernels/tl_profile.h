@@ -19,13 +19,23 @@
 #define TL_PROFILE_GRID 10u /* trilinear in a voxel grid along a ray's line */
 #define TL_PROFILE_KIND_COUNT 11u
 
-/* The voxel grid of grid lookups, one float buffer: TL_GRID_HEADER values, the first three
- * the box's voxel counts n0, n1, n2 (whole numbers, exact in float), then the voxels dense,
- * x fastest, inside a border of zeros (the volume's background) one voxel wide below each
- * axis and two above: voxel (i, j, k) of the box, -1 <= i <= n0 + 1 and so on, at
- * [TL_GRID_HEADER + ((k + 1) (n1 + 3) + j + 1) (n0 + 3) + i + 1]. Every cell of the support
- * then reads its eight corners without a bounds check. */
-#define TL_GRID_HEADER 4u
+/* The voxel grid of grid lookups, one float buffer: TL_GRID_HEADER values [n0, n1, n2,
+ * layout, b0, b1, b2, 0] (whole numbers, exact in float): the box's voxel counts, the
+ * layout, and for bricks their counts per axis. The box sits inside a border of zeros (the
+ * volume's background) one voxel wide below each axis and two above, so that every cell of
+ * the support reads its eight corners without a bounds check: voxel (i, j, k) of the box is
+ * voxel q = (i + 1, j + 1, k + 1) of the bordered box of n + 3 per axis. Layouts:
+ *   TL_GRID_DENSE   the bordered box dense, x fastest: q at [TL_GRID_HEADER + (q2 (n1 + 3)
+ *                   + q1) (n0 + 3) + q0];
+ *   TL_GRID_BRICKS  8^3 bricks over the bordered box, b = ceil((n + 3) / 8) per axis: a
+ *                   dense index of b0 b1 b2 brick numbers (x fastest, exact in float up to
+ *                   2^24) at TL_GRID_HEADER, then the bricks, 512 values each, x fastest;
+ *                   brick 0 is all zeros, shared by every empty one. For grids whose dense
+ *                   layout is beyond the device's largest allocation. */
+#define TL_GRID_HEADER 8u
+#define TL_GRID_DENSE 0u
+#define TL_GRID_BRICKS 1u
+#define TL_GRID_BRICK 8
 
 /* mu(z) = scale * g(z); for a table, g interpolates the knots. The device reads scale and
  * the knots from one buffer: [scale, z_0 .. z_n-1, g_0 .. g_n-1], one such run of values per
@@ -126,19 +136,36 @@ TL_FUNC tl_real tl_table_eval(const tl_profile *p, tl_real z)
     return p->knot_g[lo] + t * (p->knot_g[lo + 1] - p->knot_g[lo]);
 }
 
+/* The bricked layout's voxel at bordered coordinates q. */
+TL_FUNC tl_real tl_grid_brick_voxel(TL_GLOBAL const float *grid, const int q[3])
+{
+    size_t b0 = (size_t)grid[4], b1 = (size_t)grid[5], b2 = (size_t)grid[6];
+    size_t brick = ((size_t)(q[2] / TL_GRID_BRICK) * b1 + (size_t)(q[1] / TL_GRID_BRICK)) * b0 +
+                   (size_t)(q[0] / TL_GRID_BRICK);
+    size_t inside =
+        ((size_t)(q[2] % TL_GRID_BRICK) * TL_GRID_BRICK + (size_t)(q[1] % TL_GRID_BRICK)) *
+            TL_GRID_BRICK +
+        (size_t)(q[0] % TL_GRID_BRICK);
+    size_t bricks = TL_GRID_HEADER + b0 * b1 * b2;
+    size_t number = (size_t)grid[TL_GRID_HEADER + brick];
+    return (tl_real)grid[bricks + number * TL_GRID_BRICK * TL_GRID_BRICK * TL_GRID_BRICK + inside];
+}
+
 /* Trilinear interpolation of the voxels at box coordinates p (voxel centres at whole
  * numbers), as volume_mu_index computes it on the host. p is clamped into [-1, n], where the
  * support ends (outside it every corner is 0), which keeps its corners in the border. */
 TL_FUNC tl_real tl_grid_trilinear(TL_GLOBAL const float *grid, const tl_real p[3])
 {
-    int n[3] = {(int)grid[0], (int)grid[1], (int)grid[2]};
+    int n[3] = {(int)grid[0], (int)grid[1], (int)grid[2]}, q[3];
+    int dense = (tl_u32)grid[3] == TL_GRID_DENSE;
     size_t stride[3] = {1u, (size_t)n[0] + 3u, ((size_t)n[0] + 3u) * ((size_t)n[1] + 3u)};
     size_t base = TL_GRID_HEADER;
     tl_real f[3];
     for (int a = 0; a < 3; a++) {
         tl_real x = TL_FMAX(TL_FMIN(p[a], (tl_real)n[a]), (tl_real)-1);
         tl_real low = floor(x);
-        base += (size_t)((int)low + 1) * stride[a];
+        q[a] = (int)low + 1;
+        base += (size_t)q[a] * stride[a];
         f[a] = x - low;
     }
     tl_real value = (tl_real)0;
@@ -146,8 +173,12 @@ TL_FUNC tl_real tl_grid_trilinear(TL_GLOBAL const float *grid, const tl_real p[3
         int dx = corner & 1, dy = corner >> 1 & 1, dz = corner >> 2;
         tl_real w = (dx ? f[0] : (tl_real)1 - f[0]) * (dy ? f[1] : (tl_real)1 - f[1]) *
                     (dz ? f[2] : (tl_real)1 - f[2]);
+        int at[3] = {q[0] + dx, q[1] + dy, q[2] + dz};
         value +=
-            w * (tl_real)grid[base + (size_t)dx + (size_t)dy * stride[1] + (size_t)dz * stride[2]];
+            w * (dense
+                     ? (tl_real)
+                           grid[base + (size_t)dx + (size_t)dy * stride[1] + (size_t)dz * stride[2]]
+                     : tl_grid_brick_voxel(grid, at));
     }
     return value;
 }

@@ -52,6 +52,11 @@ if RUSTICL_ENABLE=llvmpipe "$TRACKLAB" devices 2>/dev/null | grep -q "llvmpipe.*
         --density-scale 3 --size 6x6 --samples 20000
 fi
 
+# Where the dense grid is beyond the largest allocation (a test limit in its place) and its
+# bricks are not, the bricks: the sphere's 1203084 bytes dense, 344964 as bricks.
+TRACKLAB_TEST_MAX_ALLOC=400000 plane_checks bricks --volume sphere --density-scale 3 \
+    --size 8x8 --samples 20000
+
 # Grid and table lookups of independent random numbers (other seeds) agree pixel by pixel:
 # |z| of the difference of means within 4.5 standard errors, a two-sided tail of 7e-6 per
 # pixel (under 5e-4 over the image's 64).
@@ -77,11 +82,11 @@ for g, t in zip(grid, table):
     assert abs(z) <= 4.5, (g["ix"], g["iy"], g["mean"], t["mean"], z)
 assert run > 20, run' grid.csv table.csv && pass || fail "grid and table lookups' means differ"
 
-# Bad input: a grid beyond the device's largest allocation (a test limit in its place), the
+# Bad input: a grid beyond the device's largest allocation dense and as bricks, the
 # option without a volume, an unknown word, partial results (which do not record the lookup)
 # and --resume (which takes the run from its file).
-TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 \
-    "the volume's 64x64x64 voxels need 1203068 bytes on the device, beyond the largest allocation" \
+TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 "the volume's 64x64x64 voxels need 1203084 bytes \
+on the device dense and 646020 as 8^3 bricks, beyond the largest allocation" \
     -- render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
 TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 "(1000 bytes): give --lookup table" -- \
     render --volume cloud --ray 0.5,0.5 --size 4x4 --samples 1000 --lookup grid --csv x.csv

@@ -1,6 +1,7 @@
-/* Grid lookups (kernels/tl_profile.h, tl_grid_trilinear) against the host's trilinear
- * interpolation of the same voxels (volume_mu_index, in double): on the device, in float and
- * (where it has fp64) double kernels, and in the host's C build of the kernels' code, at
+/* Grid lookups (kernels/tl_profile.h, tl_grid_trilinear) in both layouts, dense and 8^3
+ * bricks, against the host's trilinear interpolation of the same voxels (volume_mu_index, in
+ * double): on the device, in float and (where it has fp64) double kernels, and in the host's
+ * C build of the kernels' code, at
  * random points in and around every built-in volume and every volume named on the command
  * line (a .nvdb, by tests/grid_lookup.sh). The points are of the kernel's precision, so both
  * sides interpolate at the same point: the only difference is rounding, bounded below.
@@ -9,6 +10,7 @@
 #include "device_test.h"
 
 #include "../kernels/tl_profile.h"
+#include "cl/grid_bricks.h"
 #include "volume/builtin_volumes.h"
 #include "volume/device_grid.h"
 #include "volume/volume_source.h"
@@ -139,24 +141,41 @@ static void host_values(const float *grid, const double *points, double *out)
     }
 }
 
+/* One layout's values against the host's, in the host's C build and on the device. */
+static void check_layout(const struct cl_target *target, const struct volume *v, const char *layout,
+                         const float *grid, size_t grid_values, const double *points,
+                         double *values)
+{
+    char what[64];
+    snprintf(what, sizeof what, "%s, host C build", layout);
+    host_values(grid, points, values);
+    compare(what, v, points, values, sizeof(tl_real) == sizeof(double));
+    snprintf(what, sizeof what, "%s, device, float", layout);
+    device_values(target, 0, grid, grid_values, points, values);
+    compare(what, v, points, values, 0);
+    if (target->has_fp64) {
+        snprintf(what, sizeof what, "%s, device, double", layout);
+        device_values(target, 1, grid, grid_values, points, values);
+        compare(what, v, points, values, 1);
+    }
+}
+
 static void check_volume(const struct cl_target *target, struct volume *v)
 {
-    size_t grid_values;
+    size_t grid_values, brick_values;
     float *grid = device_grid_build(v, &grid_values);
     size_t padded = (size_t)(v->n[0] + 3) * (size_t)(v->n[1] + 3) * (size_t)(v->n[2] + 3);
     CHECK(grid_values == TL_GRID_HEADER + padded, "%s: %zu grid values", v->name, grid_values);
+    float *bricks = grid_bricks(grid, &brick_values);
+    CHECK(brick_values == grid_brick_values(grid), "%s: %zu brick values, counted %zu", v->name,
+          brick_values, grid_brick_values(grid));
     double *points = malloc(3 * POINTS * sizeof *points), *values = malloc(POINTS * sizeof *values);
     random_points(v, points);
-    host_values(grid, points, values);
-    compare("host C build", v, points, values, sizeof(tl_real) == sizeof(double));
-    device_values(target, 0, grid, grid_values, points, values);
-    compare("device, float", v, points, values, 0);
-    if (target->has_fp64) {
-        device_values(target, 1, grid, grid_values, points, values);
-        compare("device, double", v, points, values, 1);
-    }
+    check_layout(target, v, "dense", grid, grid_values, points, values);
+    check_layout(target, v, "bricks", bricks, brick_values, points, values);
     free(points);
     free(values);
+    free(bricks);
     free(grid);
 }
 

@@ -1,5 +1,6 @@
 #include "cl/device_runner.h"
 
+#include "cl/grid_bricks.h"
 #include "cl/progress.h"
 #include "core/fail.h"
 
@@ -99,12 +100,12 @@ static tl_u64 loop_budget(tl_u32 cap, int knot_count)
     return cap / 2u / per_round;
 }
 
-/* The largest buffer the device allocates; TRACKLAB_TEST_MAX_ALLOC (bytes), a test hook,
- * stands in for it so that a test can refuse a small grid. */
+/* The largest buffer the device allocates; TRACKLAB_TEST_MAX_ALLOC (bytes, where set and not
+ * empty), a test hook, stands in for it so that a test can brick or refuse a small grid. */
 static cl_ulong largest_allocation(const struct cl_target *target)
 {
     const char *hook = getenv("TRACKLAB_TEST_MAX_ALLOC");
-    if (hook)
+    if (hook && *hook)
         return (cl_ulong)strtoull(hook, NULL, 10);
     cl_ulong largest = 0;
     CL_CHECK(clGetDeviceInfo(target->device, CL_DEVICE_MAX_MEM_ALLOC_SIZE, sizeof largest, &largest,
@@ -112,31 +113,42 @@ static cl_ulong largest_allocation(const struct cl_target *target)
     return largest;
 }
 
-void device_runner_check_grid(const struct cl_target *target, const struct run_definition *run)
+int device_runner_check_grid(const struct cl_target *target, const struct run_definition *run)
 {
     if (!run->grid)
-        return;
-    size_t bytes = run->grid_values * sizeof *run->grid;
+        return 0;
+    size_t dense = run->grid_values * sizeof *run->grid;
     cl_ulong largest = largest_allocation(target);
-    if ((cl_ulong)bytes > largest)
+    if ((cl_ulong)dense <= largest)
+        return 0;
+    size_t bricks = grid_brick_values(run->grid) * sizeof *run->grid;
+    if ((cl_ulong)bricks > largest)
         tl_usage_error("--lookup grid: the volume's %.0fx%.0fx%.0f voxels need %zu bytes on the "
-                       "device, beyond the largest allocation of device [%d] %s (%llu bytes): "
-                       "give --lookup table",
-                       (double)run->grid[0], (double)run->grid[1], (double)run->grid[2], bytes,
-                       target->index, target->name, (unsigned long long)largest);
+                       "device dense and %zu as 8^3 bricks, beyond the largest allocation of "
+                       "device [%d] %s (%llu bytes): give --lookup table",
+                       (double)run->grid[0], (double)run->grid[1], (double)run->grid[2], dense,
+                       bricks, target->index, target->name, (unsigned long long)largest);
+    return 1;
 }
 
-/* The run's voxel grid on the device, or one dummy value for table lookups (OpenCL buffers
- * cannot be empty). */
+/* The run's voxel grid on the device, dense or as bricks where dense is beyond the device's
+ * largest allocation, or one dummy value for table lookups (OpenCL buffers cannot be
+ * empty). */
 static cl_mem grid_buffer(const struct device_runner *r)
 {
     static const float dummy = 0.0f;
     const struct run_definition *run = r->setup->run;
     if (!run->grid)
         return make_buffer(r->session.context, CL_MEM_READ_ONLY, sizeof dummy, &dummy);
-    device_runner_check_grid(&r->target, run);
-    return make_buffer(r->session.context, CL_MEM_READ_ONLY, run->grid_values * sizeof *run->grid,
-                       run->grid);
+    if (!device_runner_check_grid(&r->target, run))
+        return make_buffer(r->session.context, CL_MEM_READ_ONLY,
+                           run->grid_values * sizeof *run->grid, run->grid);
+    size_t values;
+    float *bricks = grid_bricks(run->grid, &values);
+    cl_mem buffer =
+        make_buffer(r->session.context, CL_MEM_READ_ONLY, values * sizeof *bricks, bricks);
+    free(bricks);
+    return buffer;
 }
 
 void device_runner_open(struct device_runner *r, const struct cl_target *target,

@@ -38,10 +38,11 @@ void device_runner_open(struct device_runner *r, const struct cl_target *target,
                         const struct variant_request *request);
 void device_runner_close(struct device_runner *r);
 
-/* A run's voxel grid (grid lookups) beyond the device's largest allocation is a usage error
- * naming both (device_runner_open checks it too); checked before anything is printed or
- * written. */
-void device_runner_check_grid(const struct cl_target *target, const struct run_definition *run);
+/* Whether a run's voxel grid (grid lookups) goes to the device as bricks: 1 where its dense
+ * layout is beyond the device's largest allocation; beyond it as bricks too, a usage error
+ * naming the sizes and the limit (device_runner_open checks it too; render checks it before
+ * anything is printed or written). */
+int device_runner_check_grid(const struct cl_target *target, const struct run_definition *run);
 
 /* Runs chunks [0, chunk_count) from sample_begin for class members [first, first + count)
  * and writes their moments (member-major). Splits into several launches where the chunk

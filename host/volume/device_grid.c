@@ -19,6 +19,7 @@ float *device_grid_build(const struct volume *v, size_t *values)
                          v->n[2]);
     for (int a = 0; a < 3; a++)
         grid[a] = (float)v->n[a];
+    grid[3] = (float)TL_GRID_DENSE;
     for (size_t k = 0; k < (size_t)v->n[2]; k++)
         for (size_t j = 0; j < (size_t)v->n[1]; j++)
             memcpy(grid + TL_GRID_HEADER + ((k + 1) * m[1] + j + 1) * m[0] + 1,

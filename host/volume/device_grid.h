@@ -1,7 +1,6 @@
 /* A volume's voxels in the layout the kernels' grid lookups read (kernels/tl_profile.h,
- * TL_GRID_HEADER): the box's voxel counts, then the voxels dense, x fastest, in a border of
- * zeros. Dense, as the host holds the box; one beyond the device's largest allocation is
- * refused (device_runner_check_grid). */
+ * TL_GRID_HEADER): dense, as the host holds the box, in a border of zeros. A device whose
+ * largest allocation that exceeds gets them as bricks (cl/grid_bricks.h). */
 #ifndef TL_VOLUME_DEVICE_GRID_H
 #define TL_VOLUME_DEVICE_GRID_H
 
@@ -9,7 +8,8 @@
 
 #include <stddef.h>
 
-/* The buffer (malloc'd; exits 1 when out of memory); *values gets its length in floats. */
+/* The dense buffer (malloc'd; exits 1 when out of memory); *values gets its length in
+ * floats. */
 float *device_grid_build(const struct volume *v, size_t *values);
 
 #endif
