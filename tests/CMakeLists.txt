@@ -182,6 +182,8 @@ function(tracklab_volume_test name)
 endfunction()
 tracklab_volume_test(test_volume_ray)
 tracklab_volume_test(test_majorant_grid)
+# Grid lookups on the device and in the host's C build against the host's trilinear values.
+tracklab_volume_test(test_grid_device)
 add_executable(volume_probe volume_probe.c)
 target_link_libraries(volume_probe PRIVATE tracklab_volume)
 add_executable(volume_fixtures volume_fixtures.cpp)
@@ -210,6 +212,9 @@ endif()
 tracklab_script_test(volume_ray volume_ray.sh $<TARGET_FILE:check_plane>)
 # Image runs of every estimator on a built-in: the statistics, the EXR, bad input.
 tracklab_script_test(volume_image volume_image.sh $<TARGET_FILE:check_plane>)
+# Grid lookups (--lookup grid): on a .nvdb, image and --ray runs' statistics, bad input.
+tracklab_script_test(grid_lookup grid_lookup.sh $<TARGET_FILE:check_plane>
+                     $<TARGET_FILE:test_grid_device> $<TARGET_FILE:volume_fixtures>)
 # The sweep over estimators, majorant grids and controls of an image.
 tracklab_script_test(sweep sweep.sh)
 

@@ -24,6 +24,7 @@ struct device_runner {
     tl_u64 loop_budget;                 /* the driver-loop rounds that leaves (tl_launch) */
     int pieces[2];                      /* work-items per chunk, by use_double */
     cl_mem thresholds;
+    cl_mem grid; /* grid lookups' voxels (a dummy value for table lookups) */
     cl_mem chunks;
     size_t chunk_capacity; /* records the chunk buffer holds */
     void *host_chunks;
@@ -36,6 +37,12 @@ void device_runner_open(struct device_runner *r, const struct cl_target *target,
                         const struct run_setup *setup, const struct config_class classes[2],
                         const struct variant_request *request);
 void device_runner_close(struct device_runner *r);
+
+/* Whether a run's voxel grid (grid lookups) goes to the device as bricks: 1 where its dense
+ * layout is beyond the device's largest allocation; beyond it as bricks too, a usage error
+ * naming the sizes and the limit (device_runner_open checks it too; render checks it before
+ * anything is printed or written). */
+int device_runner_check_grid(const struct cl_target *target, const struct run_definition *run);
 
 /* Runs chunks [0, chunk_count) from sample_begin for class members [first, first + count)
  * and writes their moments (member-major). Splits into several launches where the chunk

@@ -381,6 +381,24 @@ static void set_kernel_requests(struct run_request *r, const struct parsed_args 
     r->device_spec = args->value[OPT_DEVICE];
 }
 
+/* --lookup grid: the volume's voxels for the kernels (volume_requested has checked that
+ * there is a volume). */
+static void set_lookup(struct run_request *r, const struct parsed_args *args)
+{
+    static const char *const lookups[] = {"table", "grid", NULL};
+    static const int unrecorded[] = {OPT_PARTIAL, OPT_CHECKPOINT, OPT_SNAPSHOTS};
+    if (!args->value[OPT_LOOKUP] || parse_choice("--lookup", args->value[OPT_LOOKUP], lookups) == 0)
+        return;
+    /* A partial result does not record the lookup, so a resume or merge would mix them. */
+    for (size_t i = 0; i < sizeof unrecorded / sizeof unrecorded[0]; i++)
+        if (args->value[unrecorded[i]])
+            tl_usage_error("%s is not available with --lookup grid yet (partial results do not "
+                           "record the lookup): drop it, or give --lookup table",
+                           option_name(unrecorded[i]));
+    r->grid = volume_request_grid(args, &r->run.grid_values);
+    r->run.grid = r->grid;
+}
+
 static void build_run(struct run_request *r, const struct parsed_args *args)
 {
     struct run_definition *run = &r->run;
@@ -419,6 +437,7 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
          args->command == CMD_ADVISE) &&
         !args->value[OPT_RAY]) {
         build_image_run(r, args);
+        set_lookup(r, args);
         return;
     }
     if (volume_requested(args)) {
@@ -432,6 +451,7 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
                                ? parse_transmittance(args->value[OPT_TRANSMITTANCE])
                                : 0.0);
         build_run(r, args);
+        set_lookup(r, args);
         return;
     }
     const char *profile = args->value[OPT_PROFILE] ? args->value[OPT_PROFILE] : d->profile;
@@ -449,7 +469,8 @@ void run_request_resume(struct run_request *r, const struct parsed_args *args, c
     static const int run_options[] = {
         OPT_ESTIMATOR, OPT_TRANSMITTANCE, OPT_SIZE,          OPT_SEED,           OPT_STREAM,
         OPT_SAMPLING,  OPT_PRECISION,     OPT_TILE,          OPT_SAMPLE_RANGE,   OPT_VIEW,
-        OPT_RAY,       OPT_DENSITY_SCALE, OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL};
+        OPT_RAY,       OPT_DENSITY_SCALE, OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL,
+        OPT_LOOKUP};
     const struct option_spec *table;
     int count = option_table(&table);
     for (int i = 0; i < count; i++) {
@@ -508,5 +529,8 @@ void run_request_free(struct run_request *r)
 {
     profile_free(&r->run.profile);
     image_medium_free(&r->image);
+    free(r->grid);
+    r->grid = NULL;
     r->run.rays = NULL;
+    r->run.grid = NULL;
 }

@@ -35,6 +35,12 @@ struct run_definition {
      * run). NULL for a plane run, where every configuration sees `profile`. */
     struct profile *rays;
     struct image_source image;
+    /* Grid lookups (--lookup grid): the kernels look mu up in the volume's voxels
+     * (kernels/tl_profile.h's grid layout, grid_values floats) along each ray's line
+     * (profile.line) in place of its knots; NULL for table lookups. The closed forms use
+     * the knots either way. */
+    const float *grid;
+    size_t grid_values;
     char image_choice[96];       /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
     double target_transmittance; /* 0 where the profile's own values are kept */
     unsigned sampling;
