@@ -105,25 +105,31 @@ TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
             tl_segment_rate(p, i) * (profile->segment_z[i + 1u] - profile->segment_z[i]);
 }
 
-/* A test counts the iterations of the segment walk through this (tests/test_segment_steps.c);
- * the kernels leave it empty. */
-#ifndef TL_SEGMENT_STEP
-#define TL_SEGMENT_STEP()
+/* A test counts the iterations of the segment walk through these, its crossings and its
+ * placements (tests/test_segment_steps.c); the kernels leave them empty. */
+#ifndef TL_SEGMENT_CROSSING
+#define TL_SEGMENT_CROSSING()
+#endif
+#ifndef TL_SEGMENT_PLACEMENT
+#define TL_SEGMENT_PLACEMENT()
 #endif
 
 /* From point x in segment s, the point a depth of the walk (the majorant's, or the
  * support's) of `depth` further, and its segment; past the last segment, 2 (outside) and
  * segment_count. Segments of rate 0 are crossed at no depth. Each iteration either places the point
- * or crosses a segment: the walk's time per sample, which the host predicts (core/segments.h). */
+ * or crosses a segment: the walk's time per sample, which the host predicts, the two kinds
+ * apart (core/segments.h). */
 TL_FUNC tl_real tl_segment_advance(const tl_process *walk, tl_real x, tl_u32 *s, tl_real depth)
 {
     const tl_profile *p = walk->profile;
     while (*s < p->segment_count) {
-        TL_SEGMENT_STEP();
         tl_real end = p->segment_z[*s + 1u], rate = tl_segment_rate(walk, *s);
         tl_real room = (end - x) * rate;
-        if (depth < room)
+        if (depth < room) {
+            TL_SEGMENT_PLACEMENT();
             return TL_FMIN(x + depth / rate, end);
+        }
+        TL_SEGMENT_CROSSING();
         depth -= room;
         x = end;
         *s += 1u;

@@ -2,7 +2,8 @@
 # tracklab advise: bad input (exit 2, one line, nothing written), the budget refusals with
 # the smallest budget that works, the outputs (table, JSON with the estimators' parameter
 # names, CSV), the cost-model cache (a line per medium kind, profile and volume; the lines of
-# older builds), a volume's calibration (what it timed, and its model in the prediction),
+# older builds, and a volume's line without the placements' term, of which only that term is
+# calibrated), a volume's calibration (what it timed, and its model in the prediction),
 # a known optimum (RRT at fixed mubar: mu_c = the mean of mu), and --verify:
 # measured against predicted within the statistical errors.
 . "$(dirname "$0")/lib.sh"
@@ -27,6 +28,8 @@ expect_status 2 "--cost-model '5,0': nanoseconds per sample must be >= 0, per lo
     advise --profile bump --cost-model 5,0 --json out.json
 expect_status 2 "--cost-model '5,2,': give nanoseconds per sample and per lookup" -- \
     advise --profile bump --cost-model 5,2, --json out.json
+expect_status 2 "--cost-model '5,2,1,': give nanoseconds per sample and per lookup" -- \
+    advise --profile bump --cost-model 5,2,1, --json out.json
 expect_status 2 "--estimators: unknown estimator 'rrrt'" -- $a --estimators rrrt
 expect_status 2 "--exr is not an option of 'tracklab advise'" -- $a --exr out.exr
 expect_status 2 "directory does not exist" -- $a --csv missing/out.csv
@@ -77,7 +80,8 @@ EOF
 cache=cache/tracklab/cost-models.tsv
 # The profile lines: estimator and terms, the numbers as awk prints them.
 profile_terms() {
-    awk -F'\t' '$3 == "profile" { print $2, $4 + 0, $5 + 0, ($6 == "-" ? $6 : $6 + 0) }' "$cache"
+    awk -F'\t' '$3 == "profile" { print $2, $4 + 0, $5 + 0, ($6 == "-" ? $6 : $6 + 0),
+        ($7 == "-" ? $7 : $7 + 0) }' "$cache"
 }
 "$TRACKLAB" advise --profile bump --estimators rrt >/dev/null 2>first.txt
 "$TRACKLAB" advise --profile bump --estimators rrt >/dev/null 2>second.txt
@@ -88,14 +92,15 @@ if grep -q "calibrating the cost model of rrt for a profile" first.txt &&
     grep -q "calibrating" third.txt && [ "$(grep -c "	rrt	" "$cache")" = 1 ]
 then pass; else fail "cost cache: $(cat first.txt second.txt third.txt)"; fi
 # rrt runs on majorant segments, which a profile's advice does not walk: its line is a
-# profile's, without the walk's term ("-").
-if awk -F'\t' '$2 == "rrt" { found = NF == 6 && $3 == "profile" && $6 == "-" }
+# profile's, without the walk's terms ("-").
+if awk -F'\t' '$2 == "rrt" { found = NF == 7 && $3 == "profile" && $6 == "-" && $7 == "-" }
     END { exit !found }' "$cache"
 then pass; else fail "a profile's cost model line: $(cat "$cache")"; fi
 profile_model=$(awk -F'\t' '$2 == "rrt" { print $4, $5 }' "$cache")
 
-# A volume's advice calibrates c0, c1 and c2 on a volume's image (c0 and c1 at two mubar,
-# c2 on a grid) and keeps them as its own line beside the profile's, which it leaves alone.
+# A volume's advice calibrates c0, c1, c2 and c3 on a volume's image (c0 and c1 at two mubar,
+# c2 and c3 on a grid at two majorant scales) and keeps them as its own line beside the
+# profile's, which it leaves alone.
 # Its prediction is this model's, and its --verify run reports measured over predicted
 # seconds (a printed figure: how near they come is the machine's load as much as the
 # model's, so no test holds it; the README quotes it).
@@ -103,8 +108,8 @@ profile_model=$(awk -F'\t' '$2 == "rrt" { print $4, $5 }' "$cache")
     --majorant-grid 1 --verify --json volume.json >/dev/null 2>volume.txt
 if grep -q "calibrating the cost model of rrt for a volume" volume.txt &&
     grep -qF "(volume model, calibrated on cloud view +z, 16x16 rays at density scale 4: mubar " \
-        volume.txt && grep -qF "ns per segment step (volume model" volume.txt &&
-    grep -qF ", and on 32^3 cells)" volume.txt &&
+        volume.txt && grep -qF "ns per segment placement (volume model" volume.txt &&
+    grep -qF ", and on 32^3 cells at majorant scales 1 and 16)" volume.txt &&
     [ "$(awk -F'\t' '$2 == "rrt" && $3 == "profile" { print $4, $5 }' "$cache")" = \
         "$profile_model" ] &&
     "$PYTHON" - volume.json "$cache" <<'EOF'
@@ -113,15 +118,15 @@ d = json.load(open(sys.argv[1]))
 e = d["estimators"][0]
 lines = [l.rstrip("\n").split("\t") for l in open(sys.argv[2]) if not l.startswith("#")]
 model = {l[2]: l[3:] for l in lines if l[1] == "rrt"}
-assert len(model["volume"]) == 3 and model["volume"][2] != "-", model
+assert len(model["volume"]) == 4 and "-" not in model["volume"], model
 c = e["cost_model"]
 assert (c["medium"], c["source"]) == ("volume", "calibrated"), c
-assert [c["seconds_per_sample"], c["seconds_per_lookup"], c["seconds_per_segment_step"]] == [
-    float(x) for x in model["volume"]], (c, model)
+assert [c["seconds_per_sample"], c["seconds_per_lookup"], c["seconds_per_crossing"],
+        c["seconds_per_placement"]] == [float(x) for x in model["volume"]], (c, model)
 rays = int(re.search(r"\((\d+) rays meet density", d["profile"]).group(1))
 def seconds(terms):
-    c0, c1 = (float(x) for x in terms[:2])
-    return c0 * rays + c1 * e["lookups"] + c["seconds_per_segment_step"] * e["segment_steps"]
+    c0, c1, c2, c3 = (float(x) for x in terms)
+    return c0 * rays + c1 * e["lookups"] + c2 * e["crossings"] + c3 * e["placements"]
 measured = e["verify"]["seconds_per_sample"]
 assert abs(e["verify"]["seconds_ratio"] / (measured / e["seconds_per_sample"]) - 1) < 1e-9, e
 assert abs(seconds(model["volume"]) / e["seconds_per_sample"] - 1) < 1e-9, e
@@ -135,28 +140,53 @@ if grep -q "(volume model, cache)" ray.txt && grep -q "(profile model, cache)" p
     ! grep -q calibrating ray.txt profile.txt && [ "$(grep -c "	rrt	" "$cache")" = 2 ]
 then pass; else fail "the volume's and the profile's lines: $(cat ray.txt profile.txt "$cache")"; fi
 
-# Lines of older builds (four fields, and five with the walk's term) read as a profile's,
-# beside the volume's line.
+# Lines of older builds (four fields, and five with the walk's term, per crossing now) read
+# as a profile's, beside the volume's line; a line with both of the walk's terms reads back
+# exactly, and is used as it is.
 device=$(awk -F'\t' '$2 == "rrt" { print $1; exit }' "$cache")
 awk -F'\t' '$3 == "volume"' "$cache" >new.tsv
 printf '%s\trrt\t1e-08\t2e-09\n%s\tdelta\t3e-08\t4e-09\t5e-10\n' "$device" "$device" >>new.tsv
+printf '%s\tdelta\tvolume\t3e-08\t4e-09\t5e-10\t6e-08\n' "$device" >>new.tsv
 mv new.tsv "$cache"
 volume_line=$(grep "	rrt	volume	" "$cache")
 "$TRACKLAB" advise --profile bump --estimators rrt,delta >/dev/null 2>old.txt
-"$TRACKLAB" advise --volume cloud --density-scale 4 --size 2x2 --estimators rrt >/dev/null \
+"$TRACKLAB" advise --volume cloud --density-scale 4 --size 2x2 --estimators rrt,delta >/dev/null \
     2>old_volume.txt
 if grep -q "rrt: 10 ns per sample + 2 ns per lookup (profile model, cache)" old.txt &&
-    grep -q "delta: 30 ns per sample + 4 ns per lookup + 0.5 ns per segment step (profile model" \
+    grep -q "delta: 30 ns per sample + 4 ns per lookup + 0.5 ns per segment crossing (profile" \
         old.txt &&
-    ! grep -q calibrating old.txt old_volume.txt && grep -q "(volume model, cache)" old_volume.txt
+    grep -q "delta: 30 ns per sample + 4 ns per lookup + 0.5 ns per segment crossing + 60 ns per \
+segment placement (volume model, cache)" old_volume.txt &&
+    ! grep -q calibrating old.txt old_volume.txt && grep -q "rrt: .*(volume model, cache)" old_volume.txt
 then pass; else fail "older cache lines: $(cat old.txt old_volume.txt "$cache")"; fi
 # --recalibrate renews the line of the medium in use only; the store writes every line with
 # its medium kind.
 "$TRACKLAB" advise --profile bump --estimators rrt --recalibrate >/dev/null 2>/dev/null
 if [ "$(grep "	rrt	volume	" "$cache")" = "$volume_line" ] &&
-    ! profile_terms | grep -q "^rrt 1e-08 " && profile_terms | grep -qx "delta 3e-08 4e-09 5e-10" &&
-    [ -z "$(awk -F'\t' '!/^#/ && NF != 6' "$cache")" ]
+    ! profile_terms | grep -q "^rrt 1e-08 " && profile_terms | grep -qx "delta 3e-08 4e-09 5e-10 -" &&
+    [ -z "$(awk -F'\t' '!/^#/ && NF != 7' "$cache")" ]
 then pass; else fail "--recalibrate of a profile's model: $(cat "$cache")"; fi
+# A volume's line of the build before the placements' term (six fields): its terms are kept,
+# and only c3 is calibrated, on the grid's two images (no one-cell image, no mubar pair).
+awk -F'\t' '!($2 == "rrt" && $3 == "volume")' "$cache" >new.tsv
+printf '%s\trrt\tvolume\t1e-08\t2e-09\t3e-10\n' "$device" >>new.tsv
+mv new.tsv "$cache"
+"$TRACKLAB" advise --volume cloud --density-scale 4 --size 2x2 --estimators rrt --json c3.json \
+    >/dev/null 2>c3.txt
+if grep -q "calibrating the segment walk's terms of the cost model of rrt for a volume" c3.txt &&
+    grep -qF "(volume model, calibrated on cloud view +z, 16x16 rays at density scale 4: on 32^3 \
+cells at majorant scales 1 and 16)" c3.txt &&
+    "$PYTHON" - c3.json "$cache" <<'EOF'
+import json, sys
+c = json.load(open(sys.argv[1]))["estimators"][0]["cost_model"]
+assert [c["seconds_per_sample"], c["seconds_per_lookup"], c["seconds_per_crossing"]] == [
+    1e-08, 2e-09, 3e-10], c
+line = [l.rstrip("\n").split("\t") for l in open(sys.argv[2])
+        if "\trrt\tvolume\t" in l][0]
+assert [float(x) for x in line[3:6]] == [1e-08, 2e-09, 3e-10] and line[6] != "-", line
+assert float(line[6]) == c["seconds_per_placement"], (line, c)
+EOF
+then pass; else fail "a volume's line without c3: $(cat c3.txt "$cache")"; fi
 
 # RRT at fixed mubar: the best control is the mean of mu, ln 20 on the segment at T = 5%.
 "$TRACKLAB" advise --profile spike --transmittance 0.05 --estimators rrt --mubar 40 \

@@ -4,8 +4,9 @@
 # cost model keeps it off the device; the optimum of the summed closed forms is at least as
 # efficient as any fixed choice, of parameters or of majorant grid and control, and a ray's
 # advice on one global majorant is the advice for the same ray exported as a CSV profile.
-# The segment walk's cost decides the grid: at 1 ns a step RRT takes a grid with a control,
-# at 0.1 ms one global majorant. --cost-model overrides the cache: nothing is calibrated or
+# The segment walk's cost decides the grid: at 1 ns a crossing and a placement RRT takes a
+# grid with a control, at 0.1 ms one global majorant; the prediction prices crossings and
+# placements apart, as --cost-model's third and fourth terms say. --cost-model overrides the cache: nothing is calibrated or
 # kept (tests/advise.sh tests the calibration on volumes).
 #   advise_volume.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
@@ -36,10 +37,11 @@ assert float(sys.argv[2]) >= e * (1 - 1e-9), (sys.argv[2], e)' fixed.json "$best
         pass || fail "the image's optimum $best is less efficient than $fixed: $(cat fixed.json)"
 done
 
-# The search over majorant grids, controls and scales: with 1 ns per segment step RRT's
-# best on the cloud's image is a grid with a control, at least as efficient as every fixed
-# grid and control (each with its scale searched), and as efficient as its own choice fixed.
-grid_model=(--volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1 --estimators rrt)
+# The search over majorant grids, controls and scales: with 1 ns per segment crossing and
+# placement RRT's best on the cloud's image is a grid with a control, at least as efficient
+# as every fixed grid and control (each with its scale searched), and as efficient as its
+# own choice fixed.
+grid_model=(--volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1,1 --estimators rrt)
 "$TRACKLAB" advise -q "${grid_model[@]}" --json grids.json >/dev/null
 read -r best cells control < <(python3 -c 'import json, sys
 e = json.load(open(sys.argv[1]))["estimators"][0]
@@ -48,7 +50,7 @@ print(e["efficiency"], p["majorant_grid"], p["control"])' grids.json)
 if [ "${cells:-1}" -gt 1 ] && [ "$control" != none ] && [ "$control" != constant ]; then
     pass
 else
-    fail "RRT's grid at 1 ns per segment step: $(cat grids.json)"
+    fail "RRT's grid at 1 ns per segment crossing and placement: $(cat grids.json)"
 fi
 for fixed in "1 none" "1 mean" "1 mid" "1 min" "4 none" "4 mean" "4 mid" "4 min" "16 none" \
     "16 mean" "16 mid" "16 min" "64 none" "64 mean" "64 mid" "64 min" "$cells $control"; do
@@ -66,12 +68,40 @@ if sys.argv[5] == "chosen":
         pass || fail "grid $n, control $k beats the search's $best: $(cat fixed.json)"
 done
 # A walk step dearer than any lookup: one global majorant for both estimators.
-"$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,100000 \
-    --estimators rrt,delta --json dear.json >/dev/null
+"$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 \
+    --cost-model 10,2,100000,100000 --estimators rrt,delta --json dear.json >/dev/null
 python3 -c 'import json, sys
 for e in json.load(open(sys.argv[1]))["estimators"]:
-    assert e["parameters"]["majorant_grid"] == 1 and e["segment_steps"] == 0, e' dear.json &&
+    assert e["parameters"]["majorant_grid"] == 1 and e["segment_steps"] == 0, e
+    assert e["crossings"] == 0 and e["placements"] == 0, e' dear.json &&
     pass || fail "a dear segment walk still chose a grid: $(cat dear.json)"
+# The prediction on a grid: c0 per ray + c1 lookups + c2 crossings + c3 placements, the
+# terms as given, at two prices of a placement, in the JSON and the CSV.
+for c3 in 1 50; do
+    "$TRACKLAB" advise -q "${grid_model[@]/10,2,1,1/10,2,1,$c3}" --majorant-grid 16 \
+        --json "terms$c3.json" --csv "terms$c3.csv" >/dev/null
+done
+if python3 - terms1.json terms1.csv terms50.json terms50.csv <<'EOF'
+import csv, json, re, sys
+def read(j, c):
+    d = json.load(open(j))
+    rows = list(csv.DictReader(l for l in open(c) if not l.startswith("#")))
+    return d, d["estimators"][0], rows[0]
+# the terms as the option parses them: 1e-9 x the nanoseconds
+for (d, e, row), c3 in ((read(*sys.argv[1:3]), 1e-9 * 1), (read(*sys.argv[3:5]), 1e-9 * 50)):
+    rays = int(re.search(r"\((\d+) rays meet density", d["profile"]).group(1))
+    m = e["cost_model"]
+    assert [m["seconds_per_sample"], m["seconds_per_lookup"], m["seconds_per_crossing"],
+            m["seconds_per_placement"]] == [10e-9, 2e-9, 1e-9, c3], m
+    assert e["crossings"] > 0 and e["placements"] > 0, e
+    assert abs(e["crossings"] + e["placements"] - e["segment_steps"]) <= 1e-9 * e["segment_steps"]
+    predicted = 10e-9 * rays + 2e-9 * e["lookups"] + 1e-9 * e["crossings"] + c3 * e["placements"]
+    assert abs(predicted / e["seconds_per_sample"] - 1) < 1e-9, (predicted, e)
+    for name in ("crossings", "placements"):
+        assert float(row[name]) == e[name], (name, row)
+    assert float(row["cost_per_crossing"]) == 1e-9 and float(row["cost_per_placement"]) == c3, row
+EOF
+then pass; else fail "the walk's two terms in the prediction: $(cat terms1.json terms50.json)"; fi
 
 # One ray on one global majorant: the same advice as its exported profile.
 "$TRACKLAB" profile --volume slab --view -y --ray 0.5,0.45 --density-scale 2 --out ray.csv -q
@@ -86,7 +116,7 @@ fi
 
 # --verify on a ray of a built-in volume, held as tests/advise.sh holds profiles
 # (tests/advise_verified.py); RRT and delta on their grids, the others on one majorant.
-if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --ray 0.5,0.5 --cost-model 10,2,1 \
+if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --ray 0.5,0.5 --cost-model 10,2,1,1 \
     --estimators rrt,weighted-delta,next-flight,delta,ray-marching,jackknife --budget 65536 \
     --verify --json verify.json >verify.txt 2>err.txt &&
     python3 "$(dirname "$0")/advise_verified.py" verify.json
@@ -99,10 +129,10 @@ fi
 # --verify on an image: the recommendation rendered on every ray (RRT on the grid, control
 # and scale it chose, delta on a grid fixed here), the figures summed as the prediction
 # sums them.
-if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1 \
+if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1,1 \
     --estimators rrt,ray-marching --budget 65536 --verify --json image_verify.json \
     >image_verify.txt 2>err.txt &&
-    "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1 \
+    "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1,1 \
         --estimators delta --majorant-grid 8 --budget 65536 --verify --json delta_verify.json \
         >>image_verify.txt 2>>err.txt &&
     python3 "$(dirname "$0")/advise_verified.py" image_verify.json 2 &&
@@ -144,9 +174,11 @@ expect_status 2 "delta on majorant segments needs majorants that bound mu: give 
     -- "${bad[@]}" --majorant-grid 8 --majorant-scale 0.5
 expect_status 2 "no estimator of --estimators takes a control (mu_c), which --control sets" -- \
     advise --volume cloud --size 2x2 --cost-model 10,2,1 --estimators delta --control mean
-expect_status 2 "and optionally per segment step, as '5,2' or '5,2,1'" -- \
-    "${bad[@]}" --cost-model 10,2,1,1
-expect_status 2 "per segment step >= 0" -- "${bad[@]}" --cost-model 10,2,-1
+expect_status 2 "and optionally per segment crossing and per placement, as '5,2', '5,2,1' or \
+'5,2,1,4'" -- "${bad[@]}" --cost-model 10,2,1,1,1
+expect_status 2 "per segment crossing and placement >= 0" -- "${bad[@]}" --cost-model 10,2,-1
+expect_status 2 "per segment crossing and placement >= 0" -- "${bad[@]}" --cost-model 10,2,1,-1
+expect_status 2 "--cost-model 'x': 'x' is not a number" -- "${bad[@]}" --cost-model 10,2,1,x
 expect_status 2 "--majorant-grid is an option of a volume's medium" -- \
     advise --profile bump --cost-model 10,2,1 --majorant-grid 4
 expect_status 2 "none of the estimators has closed forms for an image" -- \

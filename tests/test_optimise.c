@@ -11,7 +11,7 @@
 #include <time.h>
 
 /* A per-sample overhead of 5 lookups; profiles have no segments to walk. */
-static const struct cost_model COST = {5e-9, 1e-9, 0.0};
+static const struct cost_model COST = {5e-9, 1e-9, 0.0, 0.0};
 static const struct budget BUDGET = {0, 1048576.0};
 /* advise's box but for fewer steps: a comb's closed form costs O(steps), a plane of every
  * step count O(steps^2). */

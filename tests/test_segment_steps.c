@@ -1,14 +1,15 @@
 /* The walk through majorant segments costs what the host predicts: the kernel's driver,
- * built here in double with every iteration of its segment walk counted
- * (TL_SEGMENT_STEP, kernels/tl_process.h), runs the estimators that walk segments on
- * profiles with segments (one of majorant 0), and the mean count per sample agrees with
- * estimator_segment_steps within 5 standard errors of the measured mean (from the spread of
- * chunk totals: a false alarm below 1e-6 per check), while the expectations of RRT's and
- * delta tracking's walks (and weighted delta tracking's where it is delta tracking) also
- * equal the same sums computed here directly from the segments, with the transmittance to
- * each segment's end integrated exactly on the knots (mu is linear between them). A walk
- * that ran on past a delta collision, or past a Poisson count, or an expectation that
- * counted the segments reached instead of crossed, is many standard errors off. The same
+ * built here in double with every iteration of its segment walk counted, its crossings and
+ * its placements apart (TL_SEGMENT_CROSSING and TL_SEGMENT_PLACEMENT, kernels/tl_process.h),
+ * runs the estimators that walk segments on profiles with segments (one of majorant 0), and
+ * the mean count of each per sample agrees with estimator_segment_steps' within 5 standard
+ * errors of the measured mean (from the spread of chunk totals: a false alarm below 1e-6 per
+ * check), while the expectations of RRT's and delta tracking's walks (and weighted delta
+ * tracking's where it is delta tracking) also equal the same sums computed here directly from
+ * the segments, with the transmittance to each segment's end integrated exactly on the knots
+ * (mu is linear between them). A walk that ran on past a delta collision, or past a Poisson
+ * count, or an expectation that counted the segments reached instead of crossed, or a
+ * crossing counted as a placement, is many standard errors off. The same
  * runs hold the host build's estimates on segments to their closed forms: each mean within 5
  * standard errors, each sample variance within 5 predicted sd where that is close to normal. */
 #define TL_DOUBLE 1
@@ -20,8 +21,10 @@
 #include "core/run.h"
 #include "core/segments.h"
 
-static long segment_steps; /* the driver's walk iterations since the last reset */
-#define TL_SEGMENT_STEP() (segment_steps++)
+/* The driver's walk iterations since the last reset: crossings, placements. */
+static long walk_counts[2];
+#define TL_SEGMENT_CROSSING() (walk_counts[0]++)
+#define TL_SEGMENT_PLACEMENT() (walk_counts[1]++)
 #include "../kernels/tl_estimators.h"
 
 #define TL_DRIVER_NAME rrt
@@ -97,29 +100,33 @@ static double depth_to(const struct profile *p, double z)
     return depth;
 }
 
-/* The expectations computed from the segments alone: through (RRT tracking), uniform
- * (Poisson) and absorbed (delta), the last with int rate T by composite Simpson. */
-static void direct_steps(const struct profile *p, double out[3])
+/* The expectations computed from the segments alone, crossings and placements: through
+ * (RRT tracking), uniform (Poisson) and absorbed (delta), the last's placements int rate T
+ * by composite Simpson. */
+static void direct_steps(const struct profile *p, struct segment_steps out[3])
 {
-    out[0] = out[1] = out[2] = 0.0;
+    for (int k = 0; k < 3; k++)
+        out[k] = (struct segment_steps){0.0, 0.0};
     for (int i = 0; i < p->segment_count; i++) {
         double a = p->segment_z[i], b = p->segment_z[i + 1], r = p->segment_rate[i];
-        out[0] += 1.0 + r * (b - a);
-        out[1] += (i + 1) * r * (b - a);
-        out[2] += exp(-depth_to(p, b));
+        out[0].crossings += 1.0;
+        out[0].placements += r * (b - a);
+        out[1].crossings += i * r * (b - a);
+        out[1].placements += r * (b - a);
+        out[2].crossings += exp(-depth_to(p, b));
         const int n = 2000; /* Simpson's error: far below the 1e-9 asked */
         double h = (b - a) / n, sum = 0.0;
         for (int k = 0; k <= n; k++)
             sum += (k == 0 || k == n ? 1 : k % 2 ? 4 : 2) * exp(-depth_to(p, a + k * h));
-        out[2] += r * sum * h / 3.0;
+        out[2].placements += r * sum * h / 3.0;
     }
 }
 
-/* What CHUNKS chunks of a configuration measured: the walk's steps per sample and the
- * estimate's mean, each with its standard error (from the spread of chunk totals), the
- * sample variance, and the closed forms. */
+/* What CHUNKS chunks of a configuration measured: the walk's crossings and placements per
+ * sample and the estimate's mean, each with its standard error (from the spread of chunk
+ * totals), the sample variance, and the closed forms. */
 struct measured {
-    double steps, steps_se, mean, mean_se, variance;
+    double steps[2], steps_se[2], mean, mean_se, variance;
     double measured_relsd; /* of the sample variance, from the sample's fourth moment */
     struct estimator_reference reference;
 };
@@ -153,26 +160,32 @@ static void measure(const struct estimator *e, chunk_function run_chunk, const s
                                        (const tl_real *)c->profile + record->profile_first);
     const struct config_setup *config = &setup.configs[0];
     double scale = exp(config->log_scale), n = (double)CHUNKS * TL_CHUNK_SAMPLES;
-    double steps = 0.0, step_squares = 0.0, mean = 0.0, mean_squares = 0.0, d[4] = {0.0};
+    double steps[2] = {0.0}, step_squares[2] = {0.0}, mean = 0.0, mean_squares = 0.0;
+    double d[4] = {0.0};
     double finite = 0.0;
     for (int k = 0; k < CHUNKS; k++) {
         tl_chunk chunk;
-        segment_steps = 0;
+        walk_counts[0] = walk_counts[1] = 0;
         run_chunk(&chunk, record, &profile, setup.poisson.words, run.seed, run.stream, sampling,
                   (tl_u64)k * TL_CHUNK_SAMPLES, TL_CHUNK_SAMPLES);
         finite += chunk.count;
-        double per_sample = (double)segment_steps / TL_CHUNK_SAMPLES;
+        for (int j = 0; j < 2; j++) {
+            double per_sample = (double)walk_counts[j] / TL_CHUNK_SAMPLES;
+            steps[j] += per_sample;
+            step_squares[j] += per_sample * per_sample;
+        }
         double chunk_mean = scale * (record->shift + chunk.sum[0] / TL_CHUNK_SAMPLES);
-        steps += per_sample;
-        step_squares += per_sample * per_sample;
         mean += chunk_mean;
         mean_squares += chunk_mean * chunk_mean;
         for (int j = 0; j < 4; j++)
             d[j] += chunk.sum[j];
     }
     CHECK(finite == n, "%s: %.0f samples had no finite weight", e->name, n - finite);
-    out->steps = steps / CHUNKS;
-    out->steps_se = sqrt(fmax(step_squares / CHUNKS - out->steps * out->steps, 0.0) / (CHUNKS - 1));
+    for (int j = 0; j < 2; j++) {
+        out->steps[j] = steps[j] / CHUNKS;
+        out->steps_se[j] = sqrt(
+            fmax(step_squares[j] / CHUNKS - out->steps[j] * out->steps[j], 0.0) / (CHUNKS - 1));
+    }
     out->mean = mean / CHUNKS;
     out->mean_se = sqrt(fmax(mean_squares / CHUNKS - out->mean * out->mean, 0.0) / (CHUNKS - 1));
     double o = d[0] / n, m2 = d[1] / n - o * o; /* central moments of d, about its mean o */
@@ -265,7 +278,8 @@ static void check_walks(const char *name, const double *mu, int n, int every, do
     struct profile p;
     segmented_profile(&p, mu, n, every, scale);
     struct estimator_context ctx = {&p, exp(-p.depth)};
-    double direct[3], means[64];
+    struct segment_steps direct[3];
+    double means[64];
     direct_steps(&p, direct);
     memcpy(means, p.segment_control, (size_t)p.segment_count * sizeof *means);
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
@@ -277,16 +291,25 @@ static void check_walks(const char *name, const double *mu, int n, int every, do
             p.segment_control[i] = w->controls ? means[i] : 0.0;
         double params[ESTIMATOR_MAX_PARAMS];
         case_params(e, w, &p, params);
-        double predicted = estimator_segment_steps(e, &ctx, params, w->sampling);
-        if (w->direct >= 0)
-            CHECK(fabs(predicted - direct[w->direct]) <= 1e-9 * direct[w->direct],
-                  "%s, %s: the host expects %.15g steps, the segments' sum is %.15g", name, w->walk,
-                  predicted, direct[w->direct]);
+        struct segment_steps steps = estimator_segment_steps(e, &ctx, params, w->sampling);
+        double predicted[2] = {steps.crossings, steps.placements};
         struct measured m;
         measure(e, w->run_chunk, &p, params, w->sampling, &m);
-        CHECK(fabs(m.steps - predicted) <= 5.0 * m.steps_se && m.steps_se < 0.01 * predicted,
-              "%s, %s: the kernel's walk took %.6g +- %.2g steps per sample, predicted %.6g", name,
-              w->walk, m.steps, m.steps_se, predicted);
+        for (int j = 0; j < 2; j++) {
+            const char *kind = j ? "placements" : "crossings";
+            if (w->direct >= 0) {
+                double sum = j ? direct[w->direct].placements : direct[w->direct].crossings;
+                CHECK(fabs(predicted[j] - sum) <= 1e-9 * sum,
+                      "%s, %s: the host expects %.15g %s, the segments' sum is %.15g", name,
+                      w->walk, predicted[j], kind, sum);
+            }
+            /* And the se below 1% of the count (of one step where the count is below one):
+             * 5 se is then a sharp check. RRT's crossings, every segment once, have se 0. */
+            CHECK(fabs(m.steps[j] - predicted[j]) <= 5.0 * m.steps_se[j] &&
+                      m.steps_se[j] < 0.01 * fmax(predicted[j], 1.0),
+                  "%s, %s: the kernel's walk made %.6g +- %.2g %s per sample, predicted %.6g", name,
+                  w->walk, m.steps[j], m.steps_se[j], kind, predicted[j]);
+        }
         check_estimate(name, w->walk, &m);
     }
     profile_free(&p);

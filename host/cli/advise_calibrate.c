@@ -16,6 +16,10 @@ enum {
      * two times (c1 x 4 lookups) within the noise of a shared machine. */
     LOOKUP_FACTOR = 4,
     SEGMENT_CELLS = 32, /* c2's grid: some 32 segments per sample, less than one lookup */
+    /* c3's: the same grid at this majorant scale, whose walk places some 16 times the points
+     * it places at scale 1 and crosses the same segments (the crossings of RRT's walk, every
+     * segment once, and of delta's, the ends it survives to, do not depend on the scale). */
+    PLACEMENT_SCALE = 16,
 };
 
 /* A volume's calibration image (build_calibration_image), as options. */
@@ -38,7 +42,7 @@ static struct cost_model positive_fit(const struct estimator *e, const struct pl
             "lookup); taking %.3g ns per lookup and nothing per sample (advise --recalibrate "
             "measures it again)\n",
             e->name, 1e9 * c.per_sample, 1e9 * c.per_lookup, 1e9 * per_lookup);
-    return (struct cost_model){0.0, per_lookup, NAN};
+    return (struct cost_model){0.0, per_lookup, NAN, NAN};
 }
 
 /* bench's cost model on bench's workload (bump, T = 0.05) on a smaller plane: at most 64x64
@@ -85,7 +89,7 @@ static void calibrate_profile(const struct parsed_args *args, const struct estim
  * whichever volume came first, on every machine; and this image takes a second or two,
  * where an advised image may hold 1024 rays of a large file. */
 static void build_calibration_image(const struct parsed_args *args, const struct estimator *e,
-                                    const char *cells, const char *x_value,
+                                    const char *cells, const char *scale, const char *x_value,
                                     const struct cl_target *target, struct image_measurement *m)
 {
     struct parsed_args a = *args;
@@ -96,7 +100,7 @@ static void build_calibration_image(const struct parsed_args *args, const struct
     a.value[OPT_SIZE] = IMAGE.size;
     a.value[OPT_SAMPLES] = IMAGE.samples;
     a.value[OPT_MAJORANT_GRID] = cells;
-    a.value[OPT_MAJORANT_SCALE] = NULL;
+    a.value[OPT_MAJORANT_SCALE] = scale;
     a.value[OPT_CONTROL] = estimator_param_index(e, "mu_c") >= 0 ? "mean" : NULL;
     a.value[option_for_param(e->params[e->x_param].name)] = x_value; /* args fix no other */
     struct run_defaults defaults = {e->name, NULL, 0.0, 0, 0, 0};    /* --samples is given */
@@ -109,7 +113,7 @@ static void build_calibration_image(const struct parsed_args *args, const struct
  * closed forms expect them (core/segments.h). */
 struct image_timing {
     struct plane_timing timing;
-    double steps;
+    struct segment_steps steps;
 };
 
 /* The images' kernels timed in turns (cli/cost_fit.h), and then freed. */
@@ -126,14 +130,17 @@ static void time_calibration_images(struct image_measurement *images, int count,
     for (int k = 0; k < count; k++) {
         const struct run_definition *run = &images[k].request.run;
         double n = (double)run->samples;
-        out[k] = (struct image_timing){timing[k], 0.0};
+        out[k] = (struct image_timing){timing[k], {0.0, 0.0}};
         out[k].timing.samples = 0.0;
         for (int i = 0; i < images[k].setup.count; i++) {
             const struct config_setup *c = &images[k].setup.configs[i];
             if (c->empty)
                 continue;
             out[k].timing.samples += n;
-            out[k].steps += n * estimator_segment_steps(e, &c->context, c->params, run->sampling);
+            struct segment_steps steps =
+                estimator_segment_steps(e, &c->context, c->params, run->sampling);
+            out[k].steps.crossings += n * steps.crossings;
+            out[k].steps.placements += n * steps.placements;
         }
         image_measurement_free(&images[k]);
     }
@@ -148,72 +155,128 @@ static double other_x(const struct estimator *e, double x)
     return p->integer ? floor(other) : other;
 }
 
-/* The per-segment term: `fine`, the calibration image on a grid of SEGMENT_CELLS^3 = 32^3
- * cells, whose walk crosses some 32 segments per sample and looks up mu less than once,
- * against `one`, the same image on one cell. Their difference in time beyond c1 x their
- * difference in lookups, over the segment steps, is the walk's: the samples, and with them
- * c0, are the same. */
-static double per_segment_fit(const struct estimator *e, const struct cost_model *c,
-                              const struct image_timing *one, const struct image_timing *fine)
+/* A walk term fitted: positive and finite, else (timing noise swamped it) nothing, with a
+ * warning. */
+static double positive_term(const struct estimator *e, const char *name, double seconds)
 {
-    double per_segment = (fine->timing.seconds - one->timing.seconds -
-                          c->per_lookup * (fine->timing.lookups - one->timing.lookups)) /
-                         fine->steps;
-    if (per_segment > 0.0 && isfinite(per_segment))
-        return per_segment;
+    if (seconds > 0.0 && isfinite(seconds))
+        return seconds;
     fprintf(stderr,
-            "tracklab: warning: %s's segment walk measured no time beyond its lookups (%.3g ns "
-            "per segment step); taking nothing per segment step (advise --recalibrate measures "
-            "it again)\n",
-            e->name, 1e9 * per_segment);
+            "tracklab: warning: %s's segment walk measured no time per %s beyond its lookups "
+            "(%.3g ns); taking nothing per %s (advise --recalibrate measures it again)\n",
+            e->name, name, 1e9 * seconds, name);
     return 0.0;
 }
 
-/* What calibrate_volume times, for the advice's note. */
-static void describe_volume_calibration(const struct estimator *e, double x, double other,
-                                        struct calibration *out)
+/* The walk's terms from the calibration image on SEGMENT_CELLS^3 cells at majorant scales 1
+ * and PLACEMENT_SCALE (fine[0], fine[1]) against `one`, the image on one cell, which walks
+ * no segments: the samples, and with them c0, are the same, so each grid image's time beyond
+ * one's and beyond c1 x its extra lookups is c2 x its crossings + c3 x its placements. The
+ * scales' difference, whose crossings are (about) the same and whose placements grow, gives
+ * c3; then one cell against scale 1, which mostly crosses, gives c2. Only the terms that are
+ * NaN in *c are fitted (a known c2 leaves `one` unused). */
+static void walk_fit(const struct estimator *e, const struct image_timing *one,
+                     const struct image_timing fine[2], struct cost_model *c)
 {
-    int length =
-        snprintf(out->timed, sizeof out->timed,
-                 "%s view %s, %s rays at density scale %s: %s %.4g and %.4g", IMAGE.volume,
-                 IMAGE.view, IMAGE.size, IMAGE.density_scale, e->params[e->x_param].name, x, other);
-    if (e->segments)
-        snprintf(out->timed + length, sizeof out->timed - (size_t)length, ", and on %d^3 cells",
-                 SEGMENT_CELLS);
+    double extra[2], x[2], p[2];
+    for (int k = 0; k < 2; k++) {
+        extra[k] = fine[k].timing.seconds - one->timing.seconds -
+                   c->per_lookup * (fine[k].timing.lookups - one->timing.lookups);
+        x[k] = fine[k].steps.crossings;
+        p[k] = fine[k].steps.placements;
+    }
+    if (isnan(c->per_crossing)) {
+        double det = x[0] * p[1] - x[1] * p[0];
+        double c2 = isnan(c->per_placement) ? (extra[0] * p[1] - extra[1] * p[0]) / det
+                                            : (extra[0] - c->per_placement * p[0]) / x[0];
+        if (isnan(c->per_placement))
+            c->per_placement =
+                positive_term(e, "segment placement", (x[0] * extra[1] - x[1] * extra[0]) / det);
+        c->per_crossing = positive_term(e, "segment crossing", c2);
+    } else if (isnan(c->per_placement)) {
+        c->per_placement =
+            positive_term(e, "segment placement",
+                          (extra[1] - extra[0] - c->per_crossing * (x[1] - x[0])) / (p[1] - p[0]));
+    }
+}
+
+/* What calibrate_volume times, for the advice's note. */
+static void describe_volume_calibration(const struct estimator *e, int base, int walk, double x,
+                                        double other, struct calibration *out)
+{
+    int length = snprintf(out->timed, sizeof out->timed, "%s view %s, %s rays at density scale %s",
+                          IMAGE.volume, IMAGE.view, IMAGE.size, IMAGE.density_scale);
+    if (base)
+        length += snprintf(out->timed + length, sizeof out->timed - (size_t)length,
+                           ": %s %.4g and %.4g", e->params[e->x_param].name, x, other);
+    if (walk)
+        snprintf(out->timed + length, sizeof out->timed - (size_t)length,
+                 "%s on %d^3 cells at majorant scales 1 and %d%s", base ? ", and" : ":",
+                 SEGMENT_CELLS, PLACEMENT_SCALE,
+                 e->params[e->x_param].integer ? " (the latter at the other steps)" : "");
 }
 
 /* c0 and c1 from the calibration image on one cell at two values of the x parameter (mubar,
  * or the steps of a comb) LOOKUP_FACTOR apart, which change the lookups per sample and not
- * the samples; then c2, for an estimator on segments, against those. The images take turns
- * on the device, so that a change of its other load between them does not land on c1. */
+ * the samples; then, for an estimator on segments, c2 and c3 (walk_fit) from the image on a
+ * grid at two majorant scales (an estimator whose x is a count, whose placements the scale
+ * does not change, takes the other steps there too) against those. The images take turns
+ * on the device, so that a change of its other load between them does not land on one
+ * term. The terms of `known` that are not NaN are kept, and only what the others need is
+ * timed. */
 static void calibrate_volume(const struct parsed_args *args, const struct estimator *e,
-                             const struct cl_target *target, struct calibration *out)
+                             const struct cl_target *target, const struct cost_model *known,
+                             struct calibration *out)
 {
-    struct image_measurement images[3];
-    build_calibration_image(args, e, "1", NULL, target, &images[0]);
+    struct cost_model model = known ? *known : (struct cost_model){NAN, NAN, NAN, NAN};
+    int base = isnan(model.per_sample) || isnan(model.per_lookup);
+    int walk = e->segments && !cost_model_prices_walk(&model);
+    int one = base || (walk && isnan(model.per_crossing)); /* the one-cell image at x */
+    struct image_measurement images[4];
+    struct image_timing timing[4];
+    int count = 0, at_one = -1, at_other = -1, at_fine = -1;
+    build_calibration_image(args, e, "1", NULL, NULL, target, &images[0]);
     double x = images[0].request.run.fixed[e->x_param], other = other_x(e, x);
-    char other_text[32], cells[16];
+    char other_text[32], cells[16], scale[16];
     snprintf(other_text, sizeof other_text, "%.17g", other);
     snprintf(cells, sizeof cells, "%d", SEGMENT_CELLS);
-    build_calibration_image(args, e, "1", other_text, target, &images[1]);
-    int count = 2;
-    if (e->segments)
-        build_calibration_image(args, e, cells, NULL, target, &images[count++]);
-    describe_volume_calibration(e, x, other, out);
-    struct image_timing timing[3];
+    snprintf(scale, sizeof scale, "%d", PLACEMENT_SCALE);
+    if (one)
+        at_one = count++;
+    else
+        image_measurement_free(&images[0]);
+    if (base)
+        build_calibration_image(args, e, "1", NULL, other_text, target,
+                                &images[at_other = count++]);
+    if (walk) {
+        at_fine = count;
+        build_calibration_image(args, e, cells, NULL, NULL, target, &images[count++]);
+        build_calibration_image(args, e, cells, scale,
+                                e->params[e->x_param].integer ? other_text : NULL, target,
+                                &images[count++]);
+    }
+    describe_volume_calibration(e, base, walk, x, other, out);
     time_calibration_images(images, count, e, target, timing);
-    int dear = timing[1].timing.lookups > timing[0].timing.lookups;
-    out->model = positive_fit(e, &timing[dear].timing, &timing[1 - dear].timing);
-    if (e->segments)
-        out->model.per_segment = per_segment_fit(e, &out->model, &timing[0], &timing[2]);
+    if (base) {
+        int dear = timing[at_other].timing.lookups > timing[at_one].timing.lookups;
+        struct cost_model fit = positive_fit(e, &timing[dear ? at_other : at_one].timing,
+                                             &timing[dear ? at_one : at_other].timing);
+        model.per_sample = fit.per_sample;
+        model.per_lookup = fit.per_lookup;
+    }
+    if (walk) {
+        struct image_timing none = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0}}; /* unused: c2 known */
+        walk_fit(e, at_one >= 0 ? &timing[at_one] : &none, &timing[at_fine], &model);
+    }
+    out->model = model;
 }
 
 void advise_calibrate(const struct parsed_args *args, const struct estimator *e,
                       enum cost_medium medium, const struct cl_target *target,
-                      struct calibration *out)
+                      const struct cost_model *known, struct calibration *out)
 {
     if (medium == COST_VOLUME)
-        calibrate_volume(args, e, target, out);
+        calibrate_volume(args, e, target, known, out);
     else
         calibrate_profile(args, e, target, out);
 }

@@ -70,22 +70,23 @@ void advise_print_table(FILE *out, const struct advise_report *r)
         width = (int)fmax(width, (double)strlen(advice_parameters(&r->advice[i])));
         grids |= r->advice[i].on_grid;
     }
-    fprintf(out, "%-4s %-21s %-*s %10s %10s %10s %8s %9s %9s %10s %8s %10s %-11s %s\n", "rank",
-            "estimator", width, "parameters", "variance", "bias", "MSE", "lookups", "segments",
-            "ns/sample", "efficiency", "relative", "relsd(s2)", "trust", "source");
+    fprintf(out, "%-4s %-21s %-*s %10s %10s %10s %8s %9s %10s %9s %10s %8s %10s %-11s %s\n", "rank",
+            "estimator", width, "parameters", "variance", "bias", "MSE", "lookups", "crossings",
+            "placements", "ns/sample", "efficiency", "relative", "relsd(s2)", "trust", "source");
     for (int i = 0; i < r->count; i++) {
         const struct advice *a = &r->advice[i];
         const struct prediction *p = &a->prediction;
         fprintf(out,
-                "%-4d %-21s %-*s %10.3g %10.3g %10.3g %8.3g %9.3g %9.3g %10.3g %8.3g %10.3g %-11s "
-                "%s%s\n",
+                "%-4d %-21s %-*s %10.3g %10.3g %10.3g %8.3g %9.3g %10.3g %9.3g %10.3g %8.3g %10.3g "
+                "%-11s %s%s\n",
                 i + 1, a->estimator->name, width, advice_parameters(a), p->variance, p->bias,
-                p->mse, p->lookups, p->segment_steps, 1e9 * p->seconds_per_sample, p->efficiency,
-                a->relative, p->relsd_variance, advice_trust(a), a->source,
-                a->at_bound ? ", at the search's edge" : "");
+                p->mse, p->lookups, p->steps.crossings, p->steps.placements,
+                1e9 * p->seconds_per_sample, p->efficiency, a->relative, p->relsd_variance,
+                advice_trust(a), a->source, a->at_bound ? ", at the search's edge" : "");
     }
     fputs("efficiency = 1 / ((variance + N bias^2) x seconds per sample), N the budget's samples; "
-          "MSE = that error / N;\nsegments: steps of the walk through majorant segments; "
+          "MSE = that error / N;\ncrossings, placements: of the walk through majorant segments, "
+          "segment ends crossed and points placed; "
           "relsd(s2): predicted relative sd of the sample variance at the budget (trustworthy "
           "below 0.1)\n",
           out);
@@ -161,7 +162,9 @@ void advise_write_json(const char *path, const struct advise_report *r)
         json_real(&json, "error", p->error);
         json_real(&json, "mse", p->mse);
         json_real(&json, "lookups", p->lookups);
-        json_real(&json, "segment_steps", p->segment_steps);
+        json_real(&json, "segment_steps", segment_steps_total(p->steps));
+        json_real(&json, "crossings", p->steps.crossings);
+        json_real(&json, "placements", p->steps.placements);
         json_real(&json, "seconds_per_sample", p->seconds_per_sample);
         json_real(&json, "samples", p->samples);
         json_real(&json, "efficiency", p->efficiency);
@@ -171,7 +174,8 @@ void advise_write_json(const char *path, const struct advise_report *r)
         json_object(&json, "cost_model");
         json_real(&json, "seconds_per_sample", a->cost.per_sample);
         json_real(&json, "seconds_per_lookup", a->cost.per_lookup);
-        json_real(&json, "seconds_per_segment_step", a->cost.per_segment);
+        json_real(&json, "seconds_per_crossing", a->cost.per_crossing);
+        json_real(&json, "seconds_per_placement", a->cost.per_placement);
         json_string(&json, "source", a->cost_source);
         if (a->cost_medium)
             json_string(&json, "medium", a->cost_medium);
@@ -251,7 +255,8 @@ void advise_write_csv(const char *path, const struct advise_report *r)
         fprintf(f, ",%s", names[i]);
     fputs(",variance,bias,error,mse,lookups,seconds_per_sample,samples,efficiency,"
           "relative_efficiency,relsd_variance,trust,majorant_grid,control,majorant_scale,"
-          "segment_steps,cost_per_sample,cost_per_lookup,cost_per_segment_step",
+          "segment_steps,crossings,placements,cost_per_sample,cost_per_lookup,cost_per_crossing,"
+          "cost_per_placement",
           f);
     if (r->ranking_holds >= 0)
         fputs(",verify_samples,verify_error,verify_error_se,verify_lookups,verify_lookups_se,"
@@ -281,8 +286,13 @@ void advise_write_csv(const char *path, const struct advise_report *r)
         } else {
             fputs(",,,", f);
         }
-        double costs[] = {p->segment_steps, a->cost.per_sample, a->cost.per_lookup,
-                          a->cost.per_segment};
+        double costs[] = {segment_steps_total(p->steps),
+                          p->steps.crossings,
+                          p->steps.placements,
+                          a->cost.per_sample,
+                          a->cost.per_lookup,
+                          a->cost.per_crossing,
+                          a->cost.per_placement};
         for (size_t k = 0; k < sizeof costs / sizeof costs[0]; k++)
             csv_number(f, costs[k]);
         if (r->ranking_holds >= 0) {

@@ -79,16 +79,16 @@ static struct budget parse_budget(const char *text)
     return b;
 }
 
-/* --cost-model NS,NS[,NS]: per sample, per lookup and per step of the segment walk (NaN
- * where not given: the caller decides what that means). */
+/* --cost-model NS,NS[,NS[,NS]]: per sample, per lookup, and per crossing and per placement
+ * of the segment walk (NaN where not given: the caller decides what that means). */
 static int parse_cost_model(const char *text, struct cost_model *out)
 {
     if (!text)
         return 0;
-    double ns[3] = {0.0, 0.0, NAN};
+    double ns[4] = {0.0, 0.0, NAN, NAN};
     int count = 0;
     const char *at = text;
-    for (; count < 3; count++) {
+    for (; count < 4; count++) {
         size_t length = strcspn(at, ",");
         char word[64];
         if (length == 0 || length >= sizeof word)
@@ -104,14 +104,17 @@ static int parse_cost_model(const char *text, struct cost_model *out)
     }
     if (count < 2 || *at || text[strlen(text) - 1] == ',') /* "5,2," names no third term */
         tl_usage_error("--cost-model '%s': give nanoseconds per sample and per lookup, and "
-                       "optionally per segment step, as '5,2' or '5,2,1'",
+                       "optionally per segment crossing and per placement, as '5,2', '5,2,1' "
+                       "or '5,2,1,4'",
                        text_quoted(text));
-    if (!(ns[0] >= 0.0) || !(ns[1] > 0.0) || !isfinite(ns[0]) || !isfinite(ns[1]) ||
-        (count == 3 && !(ns[2] >= 0.0 && isfinite(ns[2]))))
+    int walk_ok = 1;
+    for (int k = 2; k < count; k++)
+        walk_ok &= ns[k] >= 0.0 && isfinite(ns[k]);
+    if (!(ns[0] >= 0.0) || !(ns[1] > 0.0) || !isfinite(ns[0]) || !isfinite(ns[1]) || !walk_ok)
         tl_usage_error("--cost-model '%s': nanoseconds per sample must be >= 0, per lookup > 0 "
-                       "and per segment step >= 0",
+                       "and per segment crossing and placement >= 0",
                        text_quoted(text));
-    *out = (struct cost_model){1e-9 * ns[0], 1e-9 * ns[1], 1e-9 * ns[2]};
+    *out = (struct cost_model){1e-9 * ns[0], 1e-9 * ns[1], 1e-9 * ns[2], 1e-9 * ns[3]};
     return 1;
 }
 
@@ -200,22 +203,26 @@ static struct run_definition copies_run(const struct job *j, const double *param
     return run;
 }
 
-/* The model printed: "48.3 ns per sample + 2.29 ns per lookup + 1.06 ns per segment step". */
+/* The model printed: "48.3 ns per sample + 2.29 ns per lookup + 1.06 ns per segment
+ * crossing + 40.2 ns per segment placement", the walk's terms where measured. */
 static const char *cost_text(const struct cost_model *c)
 {
-    static char text[160];
+    static char text[200];
     snprintf(text, sizeof text, "%.3g ns per sample + %.3g ns per lookup", 1e9 * c->per_sample,
              1e9 * c->per_lookup);
-    if (!isnan(c->per_segment))
-        snprintf(text + strlen(text), sizeof text - strlen(text), " + %.3g ns per segment step",
-                 1e9 * c->per_segment);
+    if (!isnan(c->per_crossing))
+        snprintf(text + strlen(text), sizeof text - strlen(text), " + %.3g ns per segment crossing",
+                 1e9 * c->per_crossing);
+    if (!isnan(c->per_placement))
+        snprintf(text + strlen(text), sizeof text - strlen(text),
+                 " + %.3g ns per segment placement", 1e9 * c->per_placement);
     return text;
 }
 
 /* The job's model: --cost-model's, the cache's for the medium kind, or calibrated on that
  * kind and kept. segments: the advice walks segments (an estimator on them, a volume's
- * medium), so the model needs its per-segment term, which a volume's calibration measures;
- * a cached volume model without it is calibrated again. */
+ * medium), so the model needs the walk's terms, which a volume's calibration measures; of a
+ * cached volume model without them (an older build's) only those are calibrated. */
 static void choose_cost_model(struct job *j, const struct cost_model *given,
                               const struct cl_target *target, enum cost_medium medium,
                               int recalibrate, int segments)
@@ -224,19 +231,22 @@ static void choose_cost_model(struct job *j, const struct cost_model *given,
     if (given) {
         a->cost = *given;
         a->cost_source = "--cost-model";
-        if (segments && isnan(a->cost.per_segment))
-            a->cost.per_segment = 0.0; /* the caller said so once */
+        if (segments && isnan(a->cost.per_crossing))
+            a->cost.per_crossing = 0.0; /* the caller said so once */
+        if (segments && isnan(a->cost.per_placement))
+            a->cost.per_placement = 0.0;
         return;
     }
     const char *key = cost_cache_device_key(target), *kind = cost_medium_name(medium);
-    int cached = !recalibrate && cost_cache_find(key, j->e->name, medium, &a->cost) &&
-                 !(segments && isnan(a->cost.per_segment));
+    int found = !recalibrate && cost_cache_find(key, j->e->name, medium, &a->cost);
+    int cached = found && !(segments && !cost_model_prices_walk(&a->cost));
     struct calibration calibration = {.timed = ""};
     if (!cached) {
         if (!quiet)
-            fprintf(stderr, "tracklab: calibrating the cost model of %s for a %s on %s\n",
+            fprintf(stderr, "tracklab: calibrating %s of %s for a %s on %s\n",
+                    found ? "the segment walk's terms of the cost model" : "the cost model",
                     j->e->name, kind, target->name);
-        advise_calibrate(&j->args, j->e, medium, target, &calibration);
+        advise_calibrate(&j->args, j->e, medium, target, found ? &a->cost : NULL, &calibration);
         a->cost = calibration.model;
         cost_cache_store(key, j->e->name, medium, &a->cost);
     }
@@ -299,7 +309,8 @@ static void pilot(struct job *j, const struct cl_target *target, const struct bu
                 p.variance = result_variance(m);
                 p.bias = e->unbiased ? 0.0 : p.mean - ctx.transmittance;
                 p.lookups = e->expected_points(&ctx, p.params, run.sampling);
-                p.seconds_per_sample = cost_model_seconds(&a->cost, 1.0, p.lookups, 0.0);
+                p.seconds_per_sample =
+                    cost_model_seconds(&a->cost, 1.0, p.lookups, (struct segment_steps){0.0, 0.0});
                 p.samples = budget_samples(b, p.seconds_per_sample);
                 p.error = p.variance + p.samples * p.bias * p.bias;
                 p.mse = p.error / p.samples;
@@ -851,9 +862,13 @@ static void note_grids(const struct cost_model *given)
     int segments = 0;
     for (int k = 0; k < job_count; k++)
         segments |= jobs[k].grids;
-    if (segments && given && isnan(given->per_segment))
-        fprintf(stderr, "tracklab: --cost-model gives no nanoseconds per segment step: the "
-                        "walk through the majorant grids is charged nothing (give NS,NS,NS)\n");
+    if (segments && given && isnan(given->per_crossing))
+        fprintf(stderr, "tracklab: --cost-model gives no nanoseconds per segment crossing or "
+                        "placement: the walk through the majorant grids is charged nothing "
+                        "(give NS,NS,NS,NS)\n");
+    else if (segments && given && isnan(given->per_placement))
+        fprintf(stderr, "tracklab: --cost-model gives no nanoseconds per segment placement: "
+                        "the walk's placements are charged nothing (give NS,NS,NS,NS)\n");
 }
 
 int command_advise(int argc, char **argv)

@@ -9,7 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-enum { MAX_ENTRIES = 512, KEY_SIZE = 800, NAME_SIZE = 64, MAX_FIELDS = 7 };
+enum { MAX_ENTRIES = 512, KEY_SIZE = 800, NAME_SIZE = 64, MAX_TERMS = 4, MAX_FIELDS = 8 };
 static const char UNMEASURED[] = "-"; /* a term not measured (an estimator off segments) */
 static const char *const MEDIUM_NAMES[] = {"profile", "volume"};
 
@@ -91,8 +91,9 @@ static int parse_term(const char *field, int unmeasured_ok, double *out)
     return field[0] && !*end;
 }
 
-/* One line into *e: device, estimator, [medium,] per sample, per lookup[, per segment]; a
- * line without the medium kind is an older build's, a profile's (four or five fields). */
+/* One line into *e: device, estimator, [medium,] per sample, per lookup[, per crossing[,
+ * per placement]]; a line without the medium kind is an older build's, a profile's (four
+ * or five fields). The walk's terms a line lacks are NaN. */
 static int parse_entry(char *line, struct entry *e)
 {
     char *field[MAX_FIELDS];
@@ -100,13 +101,16 @@ static int parse_entry(char *line, struct entry *e)
     if (count < 4 || strlen(field[0]) >= KEY_SIZE || strlen(field[1]) >= NAME_SIZE)
         return 0;
     int medium = medium_of(field[2]), first = medium >= 0 ? 3 : 2, terms = count - first;
-    struct cost_model *m = &e->model;
-    m->per_segment = NAN;
-    if (terms < 2 || terms > 3 || !parse_term(field[first], 0, &m->per_sample) ||
-        !parse_term(field[first + 1], 0, &m->per_lookup) ||
-        (terms == 3 && !parse_term(field[first + 2], 1, &m->per_segment)))
+    if (terms < 2 || terms > MAX_TERMS)
         return 0;
-    if (!(m->per_sample >= 0.0) || !(m->per_lookup > 0.0) || m->per_segment < 0.0)
+    double term[MAX_TERMS] = {NAN, NAN, NAN, NAN};
+    for (int t = 0; t < terms; t++)
+        if (!parse_term(field[first + t], t >= 2, &term[t]))
+            return 0;
+    struct cost_model *m = &e->model;
+    *m = (struct cost_model){term[0], term[1], term[2], term[3]};
+    if (!(m->per_sample >= 0.0) || !(m->per_lookup > 0.0) || m->per_crossing < 0.0 ||
+        m->per_placement < 0.0)
         return 0;
     strcpy(e->device, field[0]);
     strcpy(e->estimator, field[1]);
@@ -152,6 +156,15 @@ int cost_cache_find(const char *device_key, const char *estimator, enum cost_med
     return 1;
 }
 
+/* A walk term's field: the number, or "-" where it was not measured. */
+static void write_term(char out[32], double term)
+{
+    if (isnan(term))
+        snprintf(out, 32, "%s", UNMEASURED);
+    else
+        snprintf(out, 32, "%.17g", term);
+}
+
 static int write_entries(const char *temp, void *data)
 {
     (void)data;
@@ -159,15 +172,17 @@ static int write_entries(const char *temp, void *data)
     if (!f)
         return -1;
     fputs("# tracklab cost models (advise --recalibrate renews them): device\testimator\t"
-          "medium\tseconds per sample\tseconds per lookup\tseconds per segment step\n",
+          "medium\tseconds per sample\tseconds per lookup\tseconds per segment crossing\t"
+          "seconds per segment placement\n",
           f);
     for (int i = 0; i < entry_count; i++) {
         const struct cost_model *m = &entries[i].model;
-        char segment[32];
-        snprintf(segment, sizeof segment, "%.17g", m->per_segment);
-        fprintf(f, "%s\t%s\t%s\t%.17g\t%.17g\t%s\n", entries[i].device, entries[i].estimator,
-                cost_medium_name(entries[i].medium), m->per_sample, m->per_lookup,
-                isnan(m->per_segment) ? UNMEASURED : segment);
+        char crossing[32], placement[32];
+        write_term(crossing, m->per_crossing);
+        write_term(placement, m->per_placement);
+        fprintf(f, "%s\t%s\t%s\t%.17g\t%.17g\t%s\t%s\n", entries[i].device, entries[i].estimator,
+                cost_medium_name(entries[i].medium), m->per_sample, m->per_lookup, crossing,
+                placement);
     }
     return fclose(f) == 0 ? 0 : -1;
 }

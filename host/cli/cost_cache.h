@@ -1,11 +1,13 @@
 /* Cost models kept between runs, per device, estimator and medium kind, in the user's cache
  * directory ($XDG_CACHE_HOME/tracklab/cost-models.tsv, else ~/.cache/...): one line each,
  * device key, estimator, medium kind ("profile" or "volume": what it was calibrated on),
- * seconds per sample, seconds per lookup, seconds per segment step ("-" where not measured:
- * an estimator that does not run on segments, or a profile's model). A line of an older
- * build, without the medium kind (four or five fields), reads as a profile's, with
- * per_segment NaN where it has no fifth field; a line that does not parse is ignored (and
- * dropped at the next store). */
+ * seconds per sample, seconds per lookup, seconds per crossing and per placement of the
+ * segment walk ("-" where not measured: an estimator that does not run on segments, or a
+ * profile's model). Lines of older builds still read: without the medium kind (four or
+ * five fields) a profile's; with it, six fields, without the placements' term. Their
+ * segment step term, calibrated where the walk mostly crosses, reads as per_crossing; a
+ * term a line lacks is NaN (not measured, so that advise measures it). A line that does
+ * not parse is ignored (and dropped at the next store). */
 #ifndef TL_CLI_COST_CACHE_H
 #define TL_CLI_COST_CACHE_H
 

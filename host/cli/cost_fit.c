@@ -121,6 +121,7 @@ struct cost_model cost_model_fit(const struct plane_timing *full, const struct p
         (full->seconds * half->lookups - half->seconds * full->lookups) / det,
         (full->samples * half->seconds - half->samples * full->seconds) / det,
         NAN, /* a plane of a profile walks no segments */
+        NAN,
     };
     return c;
 }

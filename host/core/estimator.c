@@ -47,11 +47,12 @@ double estimator_cost_variance(const struct estimator *e, const struct estimator
                             : e->expected_points(ctx, params, sampling);
 }
 
-double estimator_segment_steps(const struct estimator *e, const struct estimator_context *ctx,
-                               const double *params, unsigned sampling)
+struct segment_steps estimator_segment_steps(const struct estimator *e,
+                                             const struct estimator_context *ctx,
+                                             const double *params, unsigned sampling)
 {
     if (!ctx->profile->segment_count || !e->segment_steps)
-        return 0.0;
+        return (struct segment_steps){0.0, 0.0};
     return e->segment_steps(ctx, params, sampling);
 }
 

@@ -6,6 +6,7 @@
 #define TL_CORE_ESTIMATOR_H
 
 #include "core/profile.h"
+#include "core/segments.h"
 
 #define ESTIMATOR_MAX_PARAMS 4 /* TL_MAX_PARAMS */
 #define ESTIMATOR_MAX_OVERLAYS 4
@@ -104,10 +105,10 @@ struct estimator {
     double (*log_weight_bound)(const struct estimator_context *ctx, const double *params,
                                double points_quantile);
     /* On a profile with majorant segments (estimators with .segments): the expected
-     * iterations per sample of the kernel's walk through them (core/segments.h), which the
-     * cost model charges per segment; NULL for none. */
-    double (*segment_steps)(const struct estimator_context *ctx, const double *params,
-                            unsigned sampling);
+     * iterations per sample of the kernel's walk through them, its crossings and its
+     * placements (core/segments.h), which the cost model prices apart; NULL for none. */
+    struct segment_steps (*segment_steps)(const struct estimator_context *ctx, const double *params,
+                                          unsigned sampling);
     /* The variance of a sample's lookup count, or an upper bound on it (NULL: that of a
      * Poisson count, the expected count), for the benchmark's check of the lookups. */
     double (*cost_variance)(const struct estimator_context *ctx, const double *params,
@@ -150,9 +151,11 @@ const char *estimator_segment_names(void);
 /* The estimator's cost_variance, that of a Poisson count where it has none. */
 double estimator_cost_variance(const struct estimator *e, const struct estimator_context *ctx,
                                const double *params, unsigned sampling);
-/* The estimator's segment_steps on a profile with segments, else 0 (the kernel walks none). */
-double estimator_segment_steps(const struct estimator *e, const struct estimator_context *ctx,
-                               const double *params, unsigned sampling);
+/* The estimator's segment_steps on a profile with segments, else none (the kernel walks
+ * none). */
+struct segment_steps estimator_segment_steps(const struct estimator *e,
+                                             const struct estimator_context *ctx,
+                                             const double *params, unsigned sampling);
 /* On a ray with majorant segments, params[] as the run gives them: the process's rate
  * (mubar, parameter 0 where the estimator has one) and the control (mu_c, where it has one)
  * are the segments' optical depths, sum_i rate_i |i| and sum_i control_i |i|. Unchanged

@@ -14,13 +14,23 @@ enum {
 const struct search_limits SEARCH_DEFAULTS = {16.0, 256};
 static const double FINEST_STEP = 1e-6; /* of an axis, where the pattern search stops */
 
-double cost_model_seconds(const struct cost_model *c, double samples, double lookups,
-                          double segment_steps)
+int cost_model_prices_walk(const struct cost_model *c)
 {
-    double seconds = c->per_sample * samples + c->per_lookup * lookups;
-    /* A model without the walk's term (NaN: not measured) charges the walk nothing. */
-    return segment_steps > 0.0 && !isnan(c->per_segment) ? seconds + c->per_segment * segment_steps
-                                                         : seconds;
+    return !isnan(c->per_crossing) && !isnan(c->per_placement);
+}
+
+/* A term not measured (NaN) charges its steps nothing; no steps cost nothing either way. */
+static double walk_term(double per_step, double steps)
+{
+    return steps > 0.0 && !isnan(per_step) ? per_step * steps : 0.0;
+}
+
+double cost_model_seconds(const struct cost_model *c, double samples, double lookups,
+                          struct segment_steps steps)
+{
+    return c->per_sample * samples + c->per_lookup * lookups +
+           walk_term(c->per_crossing, steps.crossings) +
+           walk_term(c->per_placement, steps.placements);
 }
 
 double budget_samples(const struct budget *b, double seconds_per_sample)
@@ -92,7 +102,9 @@ void predict(const struct estimator *e, unsigned sampling, const struct advise_m
         for (int i = 0; i < ESTIMATOR_MAX_PARAMS; i++)
             out->ray_params[i] += ray_params[i];
         reference_of(e, sampling, &m->rays[r], ray_params, &ref);
-        out->segment_steps += estimator_segment_steps(e, &m->rays[r], ray_params, sampling);
+        struct segment_steps steps = estimator_segment_steps(e, &m->rays[r], ray_params, sampling);
+        out->steps.crossings += steps.crossings;
+        out->steps.placements += steps.placements;
         double bias = e->unbiased ? 0.0 : ref.mean - m->rays[r].transmittance;
         out->mean += ref.mean;
         out->variance += ref.variance;
@@ -106,8 +118,7 @@ void predict(const struct estimator *e, unsigned sampling, const struct advise_m
     }
     for (int i = 0; i < ESTIMATOR_MAX_PARAMS; i++)
         out->ray_params[i] /= m->ray_count;
-    out->seconds_per_sample =
-        cost_model_seconds(cost, m->ray_count, out->lookups, out->segment_steps);
+    out->seconds_per_sample = cost_model_seconds(cost, m->ray_count, out->lookups, out->steps);
     out->samples = budget_samples(b, out->seconds_per_sample);
     out->error = out->variance + out->samples * bias_squares;
     out->mse = out->error / out->samples;

@@ -7,16 +7,22 @@
 #include "core/estimator.h"
 
 /* Wall time of a sample on a device: per_sample + per_lookup x lookups (bench's fit) +
- * per_segment x the iterations of the walk through majorant segments (core/segments.h),
- * which only a run on segments makes. per_segment is NaN where it was not measured. */
+ * per_crossing x the walk's crossings of segment ends + per_placement x the points it places
+ * in their segments (core/segments.h), which only a run on majorant segments makes. A
+ * placement is priced apart from a crossing: it computes the point, and where the walk
+ * mostly places (a large majorant scale) it costs several times what a crossing does. A term
+ * is NaN where it was not measured. */
 struct cost_model {
-    double per_sample, per_lookup, per_segment; /* seconds */
+    double per_sample, per_lookup, per_crossing, per_placement; /* seconds */
 };
 
+/* Whether the model has both of the walk's terms. */
+int cost_model_prices_walk(const struct cost_model *c);
+
 /* The seconds of `samples` samples (an image: one per ray) that look up `lookups` times and
- * walk `segment_steps` iterations through segments in all. */
+ * walk `steps` through segments in all (a NaN term charges its steps nothing). */
 double cost_model_seconds(const struct cost_model *c, double samples, double lookups,
-                          double segment_steps);
+                          struct segment_steps steps);
 
 /* The budget per estimator: samples, or seconds (then it gets as many samples as fit). */
 struct budget {
@@ -39,7 +45,7 @@ struct prediction {
     double ray_params[ESTIMATOR_MAX_PARAMS];
     double mean, variance, bias; /* per sample, summed over the rays */
     double lookups;              /* expected lookups per sample */
-    double segment_steps;        /* expected iterations of the segment walk per sample */
+    struct segment_steps steps;  /* expected iterations of the segment walk per sample */
     double seconds_per_sample;   /* by the cost model (an image: one sample of every ray) */
     double samples;              /* N at the budget */
     double error;                /* variance + N bias^2: N x the MSE at the budget */

@@ -140,17 +140,22 @@ int segments_bound(const struct profile *p)
     return 1;
 }
 
-double segment_steps_through(const struct profile *p)
+double segment_steps_total(struct segment_steps s)
 {
-    return p->segment_count + segment_rate_depth(p);
+    return s.crossings + s.placements;
 }
 
-double segment_steps_uniform(const struct profile *p)
+struct segment_steps segment_steps_through(const struct profile *p)
 {
-    double steps = 0.0;
+    return (struct segment_steps){p->segment_count, segment_rate_depth(p)};
+}
+
+struct segment_steps segment_steps_uniform(const struct profile *p)
+{
+    double crossings = 0.0;
     for (int i = 0; i < p->segment_count; i++)
-        steps += (i + 1) * p->segment_rate[i] * segment_length(p, i);
-    return steps;
+        crossings += i * p->segment_rate[i] * segment_length(p, i);
+    return (struct segment_steps){crossings, segment_rate_depth(p)};
 }
 
 double segment_walk_rate(const struct profile *p, int i, unsigned walk)
@@ -178,43 +183,44 @@ static void segment_ends(const struct profile *p, unsigned walk, double *b)
 }
 
 /* Own points independent and uniform in the walk's depth, `points` of them (at least 1). */
-static double own_uniform_steps(const struct profile *p, unsigned walk, double points)
+static struct segment_steps own_uniform_steps(const struct profile *p, unsigned walk, double points)
 {
-    double *b = malloc((size_t)p->segment_count * sizeof *b), steps = points;
+    double *b = malloc((size_t)p->segment_count * sizeof *b), crossings = 0.0;
     if (!b)
         tl_runtime_error("out of memory for the segments' steps");
     segment_ends(p, walk, b);
     for (int i = 0; i < p->segment_count; i++)
-        steps += (1.0 - b[i]) + (points - 1.0) * 0.5 * (1.0 - b[i] * b[i]);
+        crossings += (1.0 - b[i]) + (points - 1.0) * 0.5 * (1.0 - b[i] * b[i]);
     free(b);
-    return steps;
+    return (struct segment_steps){crossings, points};
 }
 
-double segment_steps_own_uniform(const struct profile *p, double points)
+struct segment_steps segment_steps_own_uniform(const struct profile *p, double points)
 {
     return own_uniform_steps(p, TL_WALK_MAJORANT, points);
 }
 
-double segment_steps_combs(const struct profile *p, unsigned walk, int strata, double combs)
+struct segment_steps segment_steps_combs(const struct profile *p, unsigned walk, int strata,
+                                         double combs)
 {
     if (strata == 1)
         return own_uniform_steps(p, walk, combs);
-    double *b = malloc((size_t)p->segment_count * sizeof *b), steps = strata;
+    double *b = malloc((size_t)p->segment_count * sizeof *b), crossings = 0.0;
     if (!b)
         tl_runtime_error("out of memory for the segments' steps");
     segment_ends(p, walk, b);
     for (int i = 0; i < p->segment_count; i++)
-        steps += 1.0 - fmin(fmax(strata * b[i] - strata + 1.0, 0.0), 1.0);
+        crossings += 1.0 - fmin(fmax(strata * b[i] - strata + 1.0, 0.0), 1.0);
     free(b);
-    return combs * steps;
+    return (struct segment_steps){combs * crossings, combs * strata};
 }
 
-double segment_steps_absorbed(const struct profile *p)
+struct segment_steps segment_steps_absorbed(const struct profile *p)
 {
     double crossings = 0.0;
     for (int i = 0; i < p->segment_count; i++)
         crossings += stats_of(p, i)[SEGMENT_END_T];
-    return crossings + segment_walk_cost(p);
+    return (struct segment_steps){crossings, segment_walk_cost(p)};
 }
 
 /* The absorption rate at every node of a grid split where a crosses 0 and 1 in each segment,

@@ -55,38 +55,53 @@ double segment_absorbed_walk(const struct profile *p, double (*absorption)(doubl
 int segments_bound(const struct profile *p);
 
 /* The expected iterations per sample of the kernel's walk through the segments
- * (tl_segment_advance in kernels/tl_process.h), each of which either places a point in its
- * segment or crosses the segment to the next; the walk of a sample whose samples have ended
- * is not run (tl_segment_points), and the per-chunk sum of the majorant's depth
- * (tl_process_init) is S / 1024 iterations of a lighter loop per sample, left out.
- * - Through: tracking whose every sample runs to the end (residual ratio tracking): every
- *   one of the S segments is crossed once and every point placed once, S + sum_i rate_i
- *   |i|.
- * - Uniform: Poisson sampling, whose Poisson(sum_i rate_i |i|) points each walk from 0 to
- *   their own segment, uniform in the majorant's depth: segment i (counted from 0) takes
- *   i + 1 iterations, in all sum_i (i + 1) rate_i |i|.
+ * (tl_segment_advance in kernels/tl_process.h), by what each does: a crossing takes the walk
+ * over a segment's end to the next, a placement puts a point in its segment and ends the
+ * call. The two cost different time (a placement computes the point and its segment's
+ * rate; the cost model prices them apart, core/optimise.h). */
+struct segment_steps {
+    double crossings, placements;
+};
+
+/* crossings + placements: every iteration. */
+double segment_steps_total(struct segment_steps s);
+
+/* The walk of a sample whose samples have ended is not run (tl_segment_points), and the
+ * per-chunk sum of the majorant's depth (tl_process_init) is S / 1024 iterations of a
+ * lighter loop per sample, left out. Lambda = sum_i rate_i |i| below.
+ * - Through: tracking whose every sample runs to the end (residual ratio tracking): its
+ *   flights place its Poisson(Lambda) points, Lambda placements, and the last flight leaves
+ *   the ray, so every one of the S segments is crossed once, S crossings.
+ * - Uniform: Poisson sampling, whose Poisson(Lambda) points each walk from 0 to their own
+ *   segment, uniform in the majorant's depth: a point in segment i (counted from 0), with
+ *   probability rate_i |i| / Lambda, crosses i ends and is placed once: sum_i i rate_i |i|
+ *   crossings and Lambda placements.
  * - Absorbed: tracking that stops at the first real collision (delta tracking, bounding
- *   majorants): segment i is crossed when the walk survives to its end, with probability
- *   T(z_i+1), and the points placed are segment_walk_cost: sum_i T(z_i+1) + int rate T. */
-double segment_steps_through(const struct profile *p);
-double segment_steps_uniform(const struct profile *p);
-double segment_steps_absorbed(const struct profile *p);
+ *   majorants): the end of segment i is crossed when the walk survives to it, with
+ *   probability T(z_i+1), sum_i T(z_i+1) crossings; the points placed are the tentative
+ *   collisions up to the real one, segment_walk_cost = int rate T placements. */
+struct segment_steps segment_steps_through(const struct profile *p);
+struct segment_steps segment_steps_uniform(const struct profile *p);
+struct segment_steps segment_steps_absorbed(const struct profile *p);
 
 /* The same for an estimator's own points (tl_segment_place), `points` of them a sample (at
  * least 1), each independent and uniform in the majorant's depth (the power series' orders):
- * a point walks on from the one before where it lies beyond it, else from 0, so the end of
+ * each is placed once (its depth lies below the walk's whole depth), `points` placements; a
+ * point walks on from the one before where it lies beyond it, else from 0, so the end of
  * segment i, at depth fraction b_i, is crossed with probability 1 - b_i by the first point
  * and (1 - b_i^2) / 2 by each later one (by the first of an independent pair, or from 0). */
-double segment_steps_own_uniform(const struct profile *p, double points);
+struct segment_steps segment_steps_own_uniform(const struct profile *p, double points);
 
 /* The same for `combs` stratified combs of M points each a sample (ray marching's, the
  * jackknife's two, unbiased ray marching's 1 + K), point j of a comb at y = (j + u) / M in
- * the walk's coordinate (TL_WALK_*, kernels/tl_common.h): within a comb each point walks on
- * from the one before, so a comb crosses every segment end below its last point, that end
- * at b_i with probability 1 - clamp(M b_i - M + 1, 0, 1); from M = 2 on a comb's first
- * point lies below the last comb's last and walks from 0, and combs of one point are
- * independent uniform points. combs may be an expected count (unbiased ray marching's). */
-double segment_steps_combs(const struct profile *p, unsigned walk, int strata, double combs);
+ * the walk's coordinate (TL_WALK_*, kernels/tl_common.h): each point is placed once, M
+ * placements a comb; within a comb each point walks on from the one before, so a comb
+ * crosses every segment end below its last point, that end at b_i with probability
+ * 1 - clamp(M b_i - M + 1, 0, 1); from M = 2 on a comb's first point lies below the last
+ * comb's last and walks from 0, and combs of one point are independent uniform points.
+ * combs may be an expected count (unbiased ray marching's). */
+struct segment_steps segment_steps_combs(const struct profile *p, unsigned walk, int strata,
+                                         double combs);
 
 /* Segment i's rate in a walk of TL_WALK_* (its majorant, or 1 on the support), and the
  * walk's whole depth. */

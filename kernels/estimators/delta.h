@@ -87,8 +87,8 @@ static double delta_expected_points(const struct estimator_context *ctx, const d
 }
 
 /* The walk stops at the real collision (the segments bound mu, which the run checks). */
-static double delta_segment_steps(const struct estimator_context *ctx, const double *params,
-                                  unsigned sampling)
+static struct segment_steps delta_segment_steps(const struct estimator_context *ctx,
+                                                const double *params, unsigned sampling)
 {
     (void)params, (void)sampling;
     return segment_steps_absorbed(ctx->profile);

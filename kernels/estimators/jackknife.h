@@ -86,8 +86,8 @@ static double jackknife_expected_points(const struct estimator_context *ctx, con
 }
 
 /* Two combs a sample, in the majorant's depth on segments (core/segments.h). */
-static double jackknife_segment_steps(const struct estimator_context *ctx, const double *params,
-                                      unsigned sampling)
+static struct segment_steps jackknife_segment_steps(const struct estimator_context *ctx,
+                                                    const double *params, unsigned sampling)
 {
     (void)sampling;
     return segment_steps_combs(ctx->profile, TL_jackknife_SEGMENT_WALK, (int)params[0], 2.0);

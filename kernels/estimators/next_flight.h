@@ -82,8 +82,8 @@ static double next_flight_expected_points(const struct estimator_context *ctx, c
 }
 
 /* Every sample walks the whole ray, as RRT's does (core/segments.h). */
-static double next_flight_segment_steps(const struct estimator_context *ctx, const double *params,
-                                        unsigned sampling)
+static struct segment_steps next_flight_segment_steps(const struct estimator_context *ctx,
+                                                      const double *params, unsigned sampling)
 {
     (void)params, (void)sampling;
     return segment_steps_through(ctx->profile);

@@ -169,8 +169,8 @@ static double power_series_cost_variance(const struct estimator_context *ctx, co
 
 /* Poisson orders walk as RRT's Poisson points do; cmf's uniform points each walk on from the
  * one before where they lie beyond it (core/segments.h). */
-static double power_series_segment_steps(const struct estimator_context *ctx, const double *params,
-                                         unsigned sampling)
+static struct segment_steps power_series_segment_steps(const struct estimator_context *ctx,
+                                                       const double *params, unsigned sampling)
 {
     return sampling == TL_SAMPLING_POISSON
                ? segment_steps_uniform(ctx->profile)

@@ -84,8 +84,8 @@ static double ray_marching_expected_points(const struct estimator_context *ctx,
 }
 
 /* One comb a sample (core/segments.h). */
-static double ray_marching_segment_steps(const struct estimator_context *ctx, const double *params,
-                                         unsigned sampling)
+static struct segment_steps ray_marching_segment_steps(const struct estimator_context *ctx,
+                                                       const double *params, unsigned sampling)
 {
     (void)sampling;
     return segment_steps_combs(ctx->profile, TL_ray_marching_SEGMENT_WALK, (int)params[0], 1.0);

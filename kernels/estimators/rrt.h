@@ -87,8 +87,8 @@ static double rrt_expected_points(const struct estimator_context *ctx, const dou
 
 /* Every sample walks the whole ray (a factor of 0 does not end it); Poisson points each
  * walk from the start (core/segments.h). */
-static double rrt_segment_steps(const struct estimator_context *ctx, const double *params,
-                                unsigned sampling)
+static struct segment_steps rrt_segment_steps(const struct estimator_context *ctx,
+                                              const double *params, unsigned sampling)
 {
     (void)params;
     return sampling == TL_SAMPLING_POISSON ? segment_steps_uniform(ctx->profile)

@@ -255,8 +255,8 @@ static double urm_points_quantile(const struct estimator_context *ctx, const dou
 }
 
 /* 1 + E[K] combs a sample, in the majorant's depth on segments (core/segments.h). */
-static double urm_segment_steps(const struct estimator_context *ctx, const double *params,
-                                unsigned sampling)
+static struct segment_steps urm_segment_steps(const struct estimator_context *ctx,
+                                              const double *params, unsigned sampling)
 {
     (void)sampling;
     return segment_steps_combs(ctx->profile, TL_unbiased_ray_marching_SEGMENT_WALK, (int)params[0],

@@ -181,15 +181,15 @@ static double weighted_delta_expected_points(const struct estimator_context *ctx
                : weighted_delta_cost(ctx->profile, params[0], params[1]);
 }
 
-/* The walk stops where it is absorbed: it crosses the segment ends it reaches and places
- * its lookups (core/segments.h). */
-static double weighted_delta_segment_steps(const struct estimator_context *ctx,
-                                           const double *params, unsigned sampling)
+/* The walk stops where it is absorbed: it crosses the segment ends it reaches, and places
+ * each of its lookups, the tentative collisions up to the absorbing one (core/segments.h). */
+static struct segment_steps weighted_delta_segment_steps(const struct estimator_context *ctx,
+                                                         const double *params, unsigned sampling)
 {
     (void)params, (void)sampling;
     double reached,
         lookups = segment_absorbed_walk(ctx->profile, weighted_delta_kill_rate, &reached);
-    return reached + lookups;
+    return (struct segment_steps){reached, lookups};
 }
 
 /* |factor| = |a| + |1 - a|, largest at one end of the range of the mu the kernel sees. */
