@@ -138,13 +138,17 @@ if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-mode
     python3 "$(dirname "$0")/advise_verified.py" image_verify.json 2 &&
     python3 "$(dirname "$0")/advise_verified.py" delta_verify.json 1 &&
     grep -q "image 4x4 (12 rays meet density, 4 miss it)" image_verify.txt &&
-    grep -q "ratio: measured over predicted seconds per sample" image_verify.txt &&
+    grep -q "ns/sample and ratio: the device.s busy time (its launches) per sample" image_verify.txt &&
     python3 -c 'import json, sys
 rrt = [e for e in json.load(open(sys.argv[1]))["estimators"] if e["estimator"] == "rrt"][0]
 delta = json.load(open(sys.argv[2]))["estimators"][0]
 assert rrt["parameters"]["majorant_grid"] > 1 and rrt["verify"]["statistical"], rrt
 v = rrt["verify"]
 assert abs(v["seconds_ratio"] * rrt["seconds_per_sample"] / v["seconds_per_sample"] - 1) < 1e-9, v
+# The ratio is the device'"'"'s busy time, within the wall clock'"'"'s, which is printed beside.
+assert v["seconds"] <= v["wall_seconds"], v
+assert abs(v["wall_seconds_ratio"] * rrt["seconds_per_sample"] * v["samples"] / v["wall_seconds"]
+           - 1) < 1e-9, v
 assert rrt["cost_model"]["source"] == "--cost-model" and "medium" not in rrt["cost_model"], rrt
 assert delta["parameters"]["majorant_grid"] == 8, delta
 assert delta["parameters"]["majorant_scale"] == 1, delta' image_verify.json delta_verify.json

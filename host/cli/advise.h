@@ -9,13 +9,19 @@
 
 #include <stdio.h>
 
-/* A render of the recommendation at the budget, against the prediction. */
+/* A render of the recommendation at the budget, against the prediction. Its seconds are the
+ * device's busy time (launches and their transfers), as the cost model's calibration counts
+ * them: the host's time between launches (0.003 to 0.3 s a run measured on 2 shared cores)
+ * does not grow with the samples, so that a short render (a small image, a ray) measured up
+ * to twice its prediction on the wall clock; wall_seconds keeps the wall clock's. */
 struct verification {
     double samples, seconds; /* of the render (seconds: the median of the timed runs) */
     double seconds_spread;   /* half the range of the timed runs */
+    double wall_seconds;     /* the median of the timed runs' wall time */
+    double wall_ratio;       /* wall seconds per sample over the model's */
     double mean, variance, variance_se, bias, bias_se, lookups, lookups_se;
     double seconds_per_sample, seconds_per_sample_se;
-    /* Measured seconds per sample over the model's: the clock is no statistical quantity
+    /* Measured (device) seconds per sample over the model's: the clock is no statistical quantity
      * (other work on the device moves it), so this is a figure, not a test. */
     double seconds_ratio;
     double error, error_se, efficiency, efficiency_se;

@@ -73,6 +73,8 @@ static void calibrate_profile(const struct parsed_args *args, const struct estim
     const struct run_setup *setups[] = {&full, &half};
     struct plane_timing timing[2];
     time_setups(setups, 2, target, &calibration.variant, CALIBRATION_REPEAT, NULL, timing);
+    for (int k = 0; k < 2; k++)
+        timing[k] = timing_on_device(timing[k]); /* what the model predicts (cli/advise.h) */
     run_setup_free(&full);
     run_setup_free(&half);
     snprintf(out->timed, sizeof out->timed, "%.64s at T = %g: a %s plane and its half x range",
@@ -130,7 +132,7 @@ static void time_calibration_images(struct image_measurement *images, int count,
     for (int k = 0; k < count; k++) {
         const struct run_definition *run = &images[k].request.run;
         double n = (double)run->samples;
-        out[k] = (struct image_timing){timing[k], {0.0, 0.0}};
+        out[k] = (struct image_timing){timing_on_device(timing[k]), {0.0, 0.0}};
         out[k].timing.samples = 0.0;
         for (int i = 0; i < images[k].setup.count; i++) {
             const struct config_setup *c = &images[k].setup.configs[i];
@@ -265,7 +267,7 @@ static void calibrate_volume(const struct parsed_args *args, const struct estima
         model.per_lookup = fit.per_lookup;
     }
     if (walk) {
-        struct image_timing none = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0}}; /* unused: c2 known */
+        struct image_timing none = {.steps = {0.0, 0.0}}; /* unused: c2 known */
         walk_fit(e, at_one >= 0 ? &timing[at_one] : &none, &timing[at_fine], &model);
     }
     out->model = model;

@@ -99,9 +99,9 @@ void advise_print_table(FILE *out, const struct advise_report *r)
         return;
     fprintf(out,
             "\nverification, rendered at the budget (measured +- standard error, predicted):\n");
-    fprintf(out, "%-21s %9s %22s %10s %6s %18s %8s %6s %13s %9s %6s %22s %10s\n", "estimator",
+    fprintf(out, "%-21s %9s %22s %10s %6s %18s %8s %6s %13s %9s %6s %6s %22s %10s\n", "estimator",
             "samples", "variance", "predicted", "z", "lookups", "pred.", "z", "ns/sample", "pred.",
-            "ratio", "efficiency", "predicted");
+            "ratio", "wall", "efficiency", "predicted");
     for (int i = 0; i < r->count; i++) {
         const struct advice *a = &r->advice[i];
         const struct verification *v = &a->check;
@@ -110,17 +110,19 @@ void advise_print_table(FILE *out, const struct advise_report *r)
             continue;
         fprintf(out,
                 "%-21s %9.0f %10.4g +- %-8.2g %10.4g %6.2f %8.4g +- %-6.2g %8.4g %6.2f %6.3g +- "
-                "%-4.2g %9.3g %6.3g %10.4g +- %-8.2g %10.4g%s\n",
+                "%-4.2g %9.3g %6.3g %6.3g %10.4g +- %-8.2g %10.4g%s\n",
                 a->estimator->name, v->samples, v->error, v->error_se, p->error, v->error_z,
                 v->lookups, v->lookups_se, p->lookups, v->lookups_z, 1e9 * v->seconds_per_sample,
                 1e9 * v->seconds_per_sample_se, 1e9 * p->seconds_per_sample, v->seconds_ratio,
-                v->efficiency, v->efficiency_se, p->efficiency,
+                v->wall_ratio, v->efficiency, v->efficiency_se, p->efficiency,
                 v->statistical ? "" : "  (trust not established: z not a test)");
     }
     fprintf(out,
             "(variance column: variance + N bias^2 for the biased estimators, whose N bias^2 one "
-            "render measures only to about the variance;\n ratio: measured over predicted "
-            "seconds per sample, the clock's figure, not a statistical test)\nranking %s: %s\n",
+            "render measures only to about the variance;\n ns/sample and ratio: the device's busy "
+            "time (its launches) per sample, measured over predicted, the clock's figure, not a "
+            "statistical test;\n wall: the wall clock's over predicted, the host's time between "
+            "launches included)\nranking %s: %s\n",
             r->ranking_holds ? "holds within the errors" : "does NOT hold", r->ranking_note);
 }
 
@@ -201,6 +203,8 @@ void advise_write_json(const char *path, const struct advise_report *r)
             json_real(&json, "seconds_per_sample", v->seconds_per_sample);
             json_real(&json, "seconds_per_sample_se", v->seconds_per_sample_se);
             json_real(&json, "seconds_ratio", v->seconds_ratio);
+            json_real(&json, "wall_seconds", v->wall_seconds);
+            json_real(&json, "wall_seconds_ratio", v->wall_ratio);
             json_real(&json, "efficiency", v->efficiency);
             json_real(&json, "efficiency_se", v->efficiency_se);
             json_real(&json, "lookup_efficiency_z", v->lookup_efficiency_z);

@@ -436,8 +436,8 @@ struct image {
 
 /* What a verification measured, before it is held to the prediction. */
 struct measured {
-    struct moments stats; /* one configuration's (an image: unused) */
-    double samples, seconds, spread;
+    struct moments stats;                          /* one configuration's (an image: unused) */
+    double samples, seconds, spread, wall_seconds; /* seconds: the device's (cli/advise.h) */
     double mean, variance, variance_se, bias, bias_se, error, error_se, lookups, lookups_se;
 };
 
@@ -482,8 +482,9 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
     *out = (struct measured){
         .stats = m,
         .samples = n,
-        .seconds = t.seconds,
-        .spread = t.spread,
+        .seconds = t.device_seconds,
+        .spread = t.device_spread,
+        .wall_seconds = t.seconds,
         .mean = result_mean(&m),
         .variance = variance,
         .variance_se = relsd * sd_variance,
@@ -538,8 +539,10 @@ static void measure_image(struct job *j, const struct image *im, const struct cl
     image_measure(&image, &a, &defaults, target, VERIFY_REPEAT);
     double n = (double)image.request.run.samples, variance_var = 0.0, bias_var = 0.0;
     double error_var = 0.0, lookups = 0.0, cost_var = 0.0;
-    *out = (struct measured){
-        .samples = n, .seconds = image.timing.seconds, .spread = image.timing.spread};
+    *out = (struct measured){.samples = n,
+                             .seconds = image.timing.device_seconds,
+                             .spread = image.timing.device_spread,
+                             .wall_seconds = image.timing.seconds};
     for (int i = 0; i < image.setup.count; i++) {
         const struct config_setup *c = &image.setup.configs[i];
         const struct moments *stats = &image.stats[i];
@@ -592,6 +595,8 @@ static void verify_job(struct job *j, const struct image *im, const struct cl_ta
     v->seconds_per_sample = m.seconds / n;
     v->seconds_per_sample_se = m.spread / n;
     v->seconds_ratio = v->seconds_per_sample / p->seconds_per_sample;
+    v->wall_seconds = m.wall_seconds;
+    v->wall_ratio = m.wall_seconds / n / p->seconds_per_sample;
     v->efficiency = 1.0 / (v->error * v->seconds_per_sample);
     double rel_error = v->error_se / v->error, rel_time = m.spread / m.seconds;
     v->efficiency_se = v->efficiency * sqrt(rel_error * rel_error + rel_time * rel_time);

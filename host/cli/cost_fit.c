@@ -38,7 +38,7 @@ struct timed_setup {
     const struct run_setup *setup;
     struct config_class classes[2];
     struct device_runner runner;
-    double seconds[MAX_REPEAT];
+    double seconds[MAX_REPEAT], busy[MAX_REPEAT];
     struct run_totals totals;
 };
 
@@ -57,7 +57,9 @@ static void timed_run(struct timed_setup *t, int i, struct moments *stats)
     struct run_state state;
     run_state_init(&state, setup->count, 0, setup->run->samples, NULL, 0);
     struct run_loop_options options = {.quiet = 1};
+    double busy = t->runner.busy_seconds;
     run_loop(&state, setup, &t->runner, 1, &options, &t->totals);
+    t->busy[i] = t->runner.busy_seconds - busy;
     for (int c = 0; stats && c < setup->count; c++)
         run_state_result(&state, c, &stats[c]);
     run_state_free(&state);
@@ -66,9 +68,11 @@ static void timed_run(struct timed_setup *t, int i, struct moments *stats)
 
 static struct plane_timing timed_close(struct timed_setup *t, int repeat)
 {
-    struct plane_timing timing = {median(t->seconds, repeat), 0.0, (double)t->totals.samples,
-                                  (double)t->totals.lookups};
+    struct plane_timing timing = {median(t->seconds, repeat), 0.0,
+                                  (double)t->totals.samples,  (double)t->totals.lookups,
+                                  median(t->busy, repeat),    0.0};
     timing.spread = 0.5 * (t->seconds[repeat - 1] - t->seconds[0]); /* sorted by median() */
+    timing.device_spread = 0.5 * (t->busy[repeat - 1] - t->busy[0]);
     device_runner_close(&t->runner);
     config_classes_free(t->classes);
     return timing;
@@ -99,6 +103,13 @@ struct plane_timing time_setup(const struct run_setup *setup, const struct cl_ta
 {
     struct plane_timing t;
     time_setups(&setup, 1, target, variant, repeat, &stats, &t);
+    return t;
+}
+
+struct plane_timing timing_on_device(struct plane_timing t)
+{
+    t.seconds = t.device_seconds;
+    t.spread = t.device_spread;
     return t;
 }
 

@@ -13,7 +13,15 @@ struct plane_timing {
     double seconds; /* the median of the runs */
     double spread;  /* half the range of the runs */
     double samples, lookups;
+    /* The same of the device's busy time in each run (its launches and their transfers,
+     * cl/device_runner.h): the wall time less the host's between launches, which a short
+     * run pays out of proportion to its samples. */
+    double device_seconds, device_spread;
 };
+
+/* The timing on the device's clock: device_seconds and device_spread as seconds and
+ * spread (advise's cost model and its verification count the device's time). */
+struct plane_timing timing_on_device(struct plane_timing t);
 
 /* The kernel's time for the run's plane on target (kernels built once, then repeat runs of
  * the same samples); stats, where not NULL, gets every configuration's statistics. */
