@@ -252,10 +252,10 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "measure the device's cost models for this kind of medium again instead of taking\n"
      "them from the cache",
      ON(CMD_ADVISE), NULL},
-    {OPT_COST_MODEL, "--cost-model", 0, "NS,NS[,NS]",
-     "nanoseconds per sample, per lookup and (on majorant segments) per step of the\n"
-     "walk through them, for every estimator (e.g. from 'tracklab bench' elsewhere;\n"
-     "without the third, segments cost nothing) instead of the device's calibrated ones",
+    {OPT_COST_MODEL, "--cost-model", 0, "NS,NS[,NS[,NS]]",
+     "nanoseconds per sample, per lookup and (on majorant segments) per segment\n"
+     "crossed and per point placed by the walk, for every estimator (a term left\n"
+     "out costs nothing) instead of the device's calibrated ones",
      ON(CMD_ADVISE), NULL},
 };
 
