@@ -10,6 +10,9 @@
 PYTHON=${1:-python3}
 HERE=$(cd "$(dirname "$0")" && pwd)
 export XDG_CACHE_HOME="$WORK/cache" # never the user's cost models
+# Calibrations time their workloads once at an eighth of the samples (a test hook): what
+# is checked is what they time and keep, not how near their terms come.
+export TRACKLAB_TEST_QUICK_CALIBRATION=1
 
 cheap="--cost-model 5,1 --estimators rrt,delta"
 a="advise --profile bump $cheap --json out.json --csv out.csv"

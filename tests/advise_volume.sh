@@ -12,6 +12,9 @@
 . "$(dirname "$0")/lib.sh"
 cd "$WORK" || exit 1
 export XDG_CACHE_HOME="$WORK/cache" # never the user's cost models
+# Calibrations time their workloads once at an eighth of the samples (a test hook): what
+# is checked is what they time and keep, not how near their terms come.
+export TRACKLAB_TEST_QUICK_CALIBRATION=1
 model=(--cost-model 10,2 --estimators rrt,delta)
 
 if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 "${model[@]}" --json image.json &&

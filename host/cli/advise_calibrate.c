@@ -6,10 +6,13 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 enum {
     CALIBRATION_REPEAT = 3,
+    PROFILE_SAMPLES = 1 << 22, /* a profile's calibration plane, in all */
+    IMAGE_SAMPLES = 16384,     /* per ray of a volume's calibration image */
     /* A volume's c0 and c1: the lookups per sample of the calibration image's two runs
      * differ by this factor. On the cloud a tracking sample of one ray looks up mu some 4
      * times at mubar = the largest voxel, so that a factor 2 left the difference of the
@@ -24,8 +27,27 @@ enum {
 
 /* A volume's calibration image (build_calibration_image), as options. */
 static const struct {
-    const char *volume, *view, *density_scale, *size, *samples;
-} IMAGE = {"cloud", "+z", "4", "16x16", "16384"};
+    const char *volume, *view, *density_scale, *size;
+} IMAGE = {"cloud", "+z", "4", "16x16"};
+
+/* Test hook (tests/advise.sh, tests/advise_volume.sh): TRACKLAB_TEST_QUICK_CALIBRATION
+ * times each workload once at an eighth of its samples. Those tests check what a
+ * calibration times, keeps and uses, never how near its terms come (a loaded machine
+ * decides that), and the full workloads were most of their time. */
+static int quick_calibration(void)
+{
+    return getenv("TRACKLAB_TEST_QUICK_CALIBRATION") != NULL;
+}
+
+static int calibration_repeats(void)
+{
+    return quick_calibration() ? 1 : CALIBRATION_REPEAT;
+}
+
+static int calibration_samples(int samples)
+{
+    return quick_calibration() ? samples / 8 : samples;
+}
 
 /* The model through two timings that differ in lookups per sample, `dear` with more than
  * `cheap`. Where timing noise swamped their difference (a fit not positive), all of dear's
@@ -60,7 +82,8 @@ static void calibrate_profile(const struct parsed_args *args, const struct estim
     int height = e->y_param >= 0 ? 64 : 1;
     char size[32], samples[32];
     snprintf(size, sizeof size, "%dx%d", width, height);
-    snprintf(samples, sizeof samples, "%d", (1 << 22) / (width * height));
+    snprintf(samples, sizeof samples, "%d",
+             calibration_samples(PROFILE_SAMPLES) / (width * height));
     a.value[OPT_SIZE] = size;
     a.value[OPT_SAMPLES] = samples;
     static struct run_request calibration;
@@ -72,7 +95,7 @@ static void calibrate_profile(const struct parsed_args *args, const struct estim
     run_setup_build(&half, &half_run, target->has_fp64);
     const struct run_setup *setups[] = {&full, &half};
     struct plane_timing timing[2];
-    time_setups(setups, 2, target, &calibration.variant, CALIBRATION_REPEAT, NULL, timing);
+    time_setups(setups, 2, target, &calibration.variant, calibration_repeats(), NULL, timing);
     for (int k = 0; k < 2; k++)
         timing[k] = timing_on_device(timing[k]); /* what the model predicts (cli/advise.h) */
     run_setup_free(&full);
@@ -84,7 +107,7 @@ static void calibrate_profile(const struct parsed_args *args, const struct estim
 }
 
 /* A volume's calibration image: the built-in cloud at density scale 4, 16x16 rays (164 of
- * them meet density), 16384 samples each, the mean control where the estimator takes one,
+ * them meet density), IMAGE_SAMPLES samples each, the mean control where the estimator takes one,
  * on a majorant grid of `cells`, and the x parameter at x_value (NULL: the image run's
  * default). The built-in rather than the advised volume: the cache keeps one model per
  * device, estimator and medium kind, not per volume, so the model must mean the same
@@ -100,7 +123,9 @@ static void build_calibration_image(const struct parsed_args *args, const struct
     a.value[OPT_VIEW] = IMAGE.view;
     a.value[OPT_DENSITY_SCALE] = IMAGE.density_scale;
     a.value[OPT_SIZE] = IMAGE.size;
-    a.value[OPT_SAMPLES] = IMAGE.samples;
+    static char samples[32]; /* the measurement may keep the options */
+    snprintf(samples, sizeof samples, "%d", calibration_samples(IMAGE_SAMPLES));
+    a.value[OPT_SAMPLES] = samples;
     a.value[OPT_MAJORANT_GRID] = cells;
     a.value[OPT_MAJORANT_SCALE] = scale;
     a.value[OPT_CONTROL] = estimator_param_index(e, "mu_c") >= 0 ? "mean" : NULL;
@@ -127,7 +152,7 @@ static void time_calibration_images(struct image_measurement *images, int count,
     struct plane_timing timing[4];
     for (int k = 0; k < count; k++)
         setups[k] = &images[k].setup;
-    time_setups(setups, count, target, &images[0].request.variant, CALIBRATION_REPEAT, NULL,
+    time_setups(setups, count, target, &images[0].request.variant, calibration_repeats(), NULL,
                 timing);
     for (int k = 0; k < count; k++) {
         const struct run_definition *run = &images[k].request.run;
