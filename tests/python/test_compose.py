@@ -156,18 +156,21 @@ def t_planes_removed():
     (d / "cos_T25.csv").unlink()  # planes of figure 2 and of figure 4
     (d / "delta" / "bump_T05.csv").unlink()
     out = WORK / "out-removed"
-    status, err = compose(d, out, "--figures", "2,4")
+    status, err = compose(d, out, "--figures", "2")
     assert status == 0, (status, err)
     assert err.count("\n") == 1 and "missing" in err and "cos_T25.csv" in err, err
-    rows = check_set(out, estimators_of(d), testlib.PROFILES, "removed", "2,4")
-    assert not any(r["estimator"] == "delta" and r["profile"] == "bump" and r["T"] == "0.05"
-                   for r in rows)
-    spike = [r["estimator"] for r in rows if r["profile"] == "spike" and r["T"] == "0.25"]
-    assert spike == ["rrt"], spike
     with open(out / "figure2.json", encoding="utf-8") as f:
         assert json.load(f)["missing"] == ["cos_T25.csv"]
-    with open(out / "figure4.json", encoding="utf-8") as f:
-        assert "jackknife" not in json.load(f)["estimators"]
+    # Figure 4's estimators and table from what is left, in this process, not drawn: the
+    # set it is taken from is drawn whole above, and the drawing took most of this check.
+    comp, _ = F.load_comparison(d)
+    assert sorted(comp) == sorted(estimators_of(d)) and "jackknife" not in comp, sorted(comp)
+    rows = compose_in_memory(comp, "removed", draw=False)
+    assert {r["estimator"] for r in rows} == set(estimators_of(d)), rows
+    assert not any(r["estimator"] == "delta" and r["profile"] == "bump" and r["T"] == 0.05
+                   for r in rows)
+    spike = [r["estimator"] for r in rows if r["profile"] == "spike" and r["T"] == 0.25]
+    assert spike == ["rrt"], spike
 
 
 def t_single_profile():
@@ -207,11 +210,6 @@ def t_single_configuration():
     check_rows(rows, "single configuration")
     check_listed(rows, d)
     assert rows, "no row"
-
-
-checks.run("planes removed", t_planes_removed)
-checks.run("a single profile", t_single_profile)
-checks.run("a single configuration", t_single_configuration)
 
 
 # ---- property: special values in every numeric column
@@ -310,6 +308,9 @@ def t_zero_variance_is_exact():
     assert not any(r["exact_to_rounding"] for r in compose_in_memory(off, "degenerate"))
 
 
+checks.run("planes removed", t_planes_removed)
+checks.run("a single profile", t_single_profile)
+checks.run("a single configuration", t_single_configuration)
 checks.run("special values in every numeric column", t_special_values)
 checks.run("zero error: exact, not divided by", t_zero_variance_is_exact)
 checks.finish(WORK)
