@@ -17,15 +17,7 @@ run=(render --quiet "${medium[@]}" --samples 5000 --seed 5)
 same_rows() { [ "$(csv_rows "$1" | wc -l)" -gt 1 ] && cmp -s <(csv_rows "$1") <(csv_rows "$2"); }
 
 # 3 tiles (one of them full width) x 2 sample ranges (the last ends mid-chunk).
-parts=()
-for tile in 0:5,0:4 5:12,0:4 0:12,4:10; do
-    for range in 0:2048 2048:5000; do
-        part="$WORK/part_${tile//[:,]/_}_${range/:/_}.tlp"
-        "$TRACKLAB" "${run[@]}" --tile "$tile" --sample-range "$range" --partial "$part" ||
-            fail "render tile $tile, samples $range"
-        parts+=("$part")
-    done
-done
+render_parts "0:5,0:4 5:12,0:4 0:12,4:10" "0:2048 2048:5000" "${run[@]}"
 if "$TRACKLAB" merge --quiet "${parts[@]}" --csv "$WORK/merged.csv" --exr "$WORK/merged.exr" &&
     same_rows "$WORK/merged.csv" "$WORK/one.csv" &&
     "$exr_matches_csv" "$WORK/merged.exr" "$WORK/merged.csv" >/dev/null &&

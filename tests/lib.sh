@@ -95,6 +95,23 @@ render_like_reference() {
         --transmittance "$transmittance" $options --seed 2014 --csv "$out" "$@"
 }
 
+# render_parts "TILES" "RANGES" RENDER_ARGS...: renders each tile in each sample range as a
+# partial result in $WORK (a render that fails is a failed check), their paths in the
+# array `parts`, tile by tile.
+render_parts() {
+    local tiles=$1 ranges=$2 tile range part
+    shift 2
+    parts=()
+    for tile in $tiles; do
+        for range in $ranges; do
+            part="$WORK/part_${tile//[:,]/_}_${range/:/_}.tlp"
+            "$TRACKLAB" "$@" --tile "$tile" --sample-range "$range" --partial "$part" ||
+                fail "render tile $tile, samples $range"
+            parts+=("$part")
+        done
+    done
+}
+
 # write_bump_csv FILE: the built-in bump, 0.1 + exp(-(z - 0.5)^2 / 0.02), sampled at 20001
 # knots. Linear interpolation misses it by at most h^2/8 max|g''| = (5e-5)^2 / 8 * 100 =
 # 3e-8, a relative 3e-7 of its smallest value (0.1); the closed forms put the integrals into

@@ -11,15 +11,7 @@ run=(render --quiet --profile spike --transmittance 0.05 --size 13x11 --samples 
 same_rows() { cmp -s <(csv_rows "$1") <(csv_rows "$WORK/one.csv"); }
 
 # Tiles x sample ranges: 2 x 2 tiles, each in 3 ranges (the last ends mid-chunk).
-parts=()
-for tile in 0:7,0:5 7:13,0:5 0:7,5:11 7:13,5:11; do
-    for range in 0:2048 2048:4096 4096:5000; do
-        part="$WORK/part_${tile//[:,]/_}_${range/:/_}.tlp"
-        "$TRACKLAB" "${run[@]}" --tile "$tile" --sample-range "$range" --partial "$part" ||
-            fail "render tile $tile, samples $range"
-        parts+=("$part")
-    done
-done
+render_parts "0:7,0:5 7:13,0:5 0:7,5:11 7:13,5:11" "0:2048 2048:4096 4096:5000" "${run[@]}"
 if "$TRACKLAB" merge --quiet "${parts[@]}" --csv "$WORK/merged.csv" --exr "$WORK/merged.exr" &&
     same_rows "$WORK/merged.csv" && "$exr_matches_csv" "$WORK/merged.exr" "$WORK/merged.csv" \
     >/dev/null; then
