@@ -20,8 +20,7 @@
  * lanes' weights to out[i]. */
 __kernel void tl_ceiling(__global tl_real *out, __global const tl_real *profile_data,
                          tl_u32 profile_kind, tl_u32 knot_count, tl_u32 blocks, tl_real step,
-                         tl_real mu_c, tl_u32 flights, tl_u32 seed,
-                         __global const float *grid)
+                         tl_real mu_c, tl_u32 flights, tl_u32 seed, __global const float *grid)
 {
     tl_u32 item = (tl_u32)get_global_id(0);
     tl_profile profile = tl_profile_at(profile_kind, knot_count, 0u, profile_data, grid);

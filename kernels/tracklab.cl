@@ -53,9 +53,9 @@ __kernel void tl_estimate(__global const tl_config *configs, __global const tl_r
     if (c >= launch.config_count || k >= launch.chunk_count)
         return;
     const __global tl_config *config = &configs[launch.config_first + c];
-    tl_profile profile = tl_profile_at(launch.profile_kind, config->knot_count,
-                                       config->segment_count, profile_data + config->profile_first,
-                                       grid);
+    tl_profile profile =
+        tl_profile_at(launch.profile_kind, config->knot_count, config->segment_count,
+                      profile_data + config->profile_first, grid);
     tl_u32 piece_samples = tl_piece_samples(config->max_points, launch.loop_budget);
     /* Pieces past this configuration's last run no samples: an empty record. */
     tl_u64 begin =
