@@ -192,4 +192,17 @@ expect_status 2 "none of the estimators has closed forms for an image" -- \
     advise --volume cloud --size 4x4 --cost-model 10,2 --estimators unbiased-ray-marching
 # Every run above gave --cost-model: none calibrated or kept a model.
 if [ ! -e "$XDG_CACHE_HOME" ]; then pass; else fail "--cost-model runs kept: $(ls -R cache)"; fi
+# Ray marching and the jackknife have no majorant of their own (their strata lie in the
+# majorant's depth, which every S scales alike): their S is 1, on one cell and on a grid.
+for grid in 1 8; do
+    if "$TRACKLAB" advise -q --volume cloud --density-scale 4 --size 4x4 --cost-model 10,2,1,1 \
+        --estimators ray-marching,jackknife --majorant-grid "$grid" --json scale.json 2>err.txt &&
+        python3 -c 'import json, sys
+for e in json.load(open(sys.argv[1]))["estimators"]:
+    p = e["parameters"]
+    assert p["majorant_scale"] == 1 and p["majorant_grid"] == int(sys.argv[2]), e' \
+            scale.json "$grid"
+    then pass; else fail "S of the estimators without a majorant, grid $grid: $(cat err.txt)"; fi
+done
+
 finish

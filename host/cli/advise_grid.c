@@ -38,13 +38,17 @@ static void evaluate_scale(double scale, void *data, struct prediction *out)
  * T^2 expm1(B / S) (a + b S) falls for every a, b >= 0, as for mubar on a profile), so its
  * best is the box's top, which the advice says. A biased one (delta) needs bounding
  * majorants on segments, S >= 1; there its error does not depend on S and its cost grows
- * with it, so its best is S = 1. */
+ * with it, so its best is S = 1. An estimator without a majorant of its own (ray
+ * marching's and the jackknife's strata, unbiased ray marching's combs, all in the
+ * majorant's depth) sees the same problem at every S (S scales every cell's majorant and
+ * their sum alike): S = 1 alone. */
 static void scale_box(const struct grid_search *g, const struct estimator *e, double *lo,
                       double *hi)
 {
     double span = SEARCH_DEFAULTS.rate_span;
-    *lo = isnan(g->scale) ? (e->unbiased ? 1.0 / span : 1.0) : g->scale;
-    *hi = isnan(g->scale) ? span : g->scale;
+    int scaled = estimator_param_index(e, "mubar") >= 0;
+    *lo = !isnan(g->scale) ? g->scale : !scaled ? 1.0 : e->unbiased ? 1.0 / span : 1.0;
+    *hi = !isnan(g->scale) ? g->scale : !scaled ? 1.0 : span;
 }
 
 /* The at-edge flag of a scale: the box's top, or its bottom where that is not the bound

@@ -355,10 +355,13 @@ static void advise_job(struct job *j, const struct advise_medium *m, const struc
     } else {
         pilot(j, target, b);
     }
-    if (a->on_grid) /* one global majorant: mubar and mu_c the constants searched (or fixed) */
+    /* One global majorant: mubar and mu_c the constants searched (or fixed); S is mubar over
+     * the bound, and 1 for an estimator without a majorant of its own (advise_grid.c). */
+    int mubar = estimator_param_index(j->e, "mubar");
+    if (a->on_grid)
         a->choice =
             (struct grid_choice){1, estimator_param_index(j->e, "mu_c") >= 0 ? grid.control : -1,
-                                 a->prediction.params[0] / grid.bound};
+                                 mubar >= 0 ? a->prediction.params[mubar] / grid.bound : 1.0};
     a->exact = prediction_exact(&a->prediction, m);
 }
 
