@@ -64,12 +64,13 @@ static void build_kernel(struct device_runner *r, int use_double,
 /* Measures whether the driver caps a work-item's loop iterations (llvmpipe does, at 65535,
  * counting every loop of the work-item): no device query says so. The probe is a program of
  * its own, with the same options on every run, so compiled once into the driver's cache
- * (float-float sums: its types then need no fp64). */
+ * (float-float sums: its types then need no fp64, which llvmpipe lacks). */
 static tl_u32 measure_loop_cap(const struct device_runner *r)
 {
     enum { TRIPS = 1 << 20 };
     cl_program program =
-        cl_build(&r->session, &r->target, "-cl-std=CL1.2 -DTL_LOOP_PROBE_ONLY -DTL_ACCUMULATE=1");
+        cl_build(&r->session, &r->target,
+                 "-cl-std=CL1.2 -DTL_LOOP_PROBE_ONLY -DTL_ACCUMULATE=TL_ACCUMULATE_FLOAT_FLOAT");
     cl_int status;
     cl_kernel kernel = clCreateKernel(program, "tl_loop_probe", &status);
     CL_CHECK(status);

@@ -71,7 +71,8 @@ float *grid_bricks(const float *dense, size_t *values)
     size_t index_count = b[0] * b[1] * b[2];
     *values = grid_brick_values(dense);
     if ((*values - TL_GRID_HEADER - index_count) / BRICK_VALUES > ((size_t)1 << 24))
-        tl_runtime_error("%zu bricks are more than the index's floats number exactly (2^24)",
+        tl_runtime_error("%zu bricks are more than the index's floats number exactly (2^24): "
+                         "give --lookup table",
                          (*values - TL_GRID_HEADER - index_count) / BRICK_VALUES);
     float *grid = calloc(*values, sizeof *grid);
     if (!grid)
