@@ -93,6 +93,7 @@ add_custom_target(git_revision
   COMMENT "Reading the git revision")
 
 add_library(tracklab_core STATIC
+  host/core/cache_dir.c
   host/core/clock.c
   host/core/columns.c
   host/core/estimator.c
@@ -123,6 +124,7 @@ add_library(tracklab_core STATIC
   host/cl/host_reference_f32.c
   host/cl/host_reference_f64.c
   host/cl/kernel_data.c
+  host/cl/program_cache.c
   host/cl/progress.c
   host/cl/run_loop.c
   host/io/colormap.c

@@ -70,6 +70,9 @@ __kernel void tl_estimate(__global const tl_config *configs, __global const tl_r
     out->complete = tl_loops_run(launch.loop_check) == launch.loop_check;
 }
 
+/* The tests' kernels, built into their programs alone (-DTL_TEST_KERNELS, tests/device_test.h):
+ * a program's first keeping (host/cl/program_cache.h) compiles every kernel in it. */
+#ifdef TL_TEST_KERNELS
 /* The device's view of the shared structs' layout, for a test to compare with the host's. */
 #define TL_OFFSET(object, field) ((tl_u32)((char *)&(object).field - (char *)&(object)))
 
@@ -147,4 +150,5 @@ __kernel void tl_accumulate_check(__global const tl_real *weights, tl_u32 count,
     tl_lane_totals_write(&totals, out);
 }
 
+#endif /* TL_TEST_KERNELS */
 #endif /* TL_LOOP_PROBE_ONLY */

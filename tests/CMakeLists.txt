@@ -6,7 +6,9 @@
 # the portability subset also on Mesa's rusticl where it is installed.
 
 set(TRACKLAB $<TARGET_FILE:tracklab>)
-set(TEST_ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+# The build's own PoCL cache and program cache (host/cl/program_cache.h).
+set(TEST_ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache"
+                     "TRACKLAB_PROGRAM_CACHE=${CMAKE_BINARY_DIR}/program-cache")
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/pocl-cache)
 set(REFERENCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/reference)
 
@@ -65,6 +67,7 @@ tracklab_script_test(exr_matches_csv exr_matches_csv.sh $<TARGET_FILE:test_exr_m
 tracklab_script_test(identities identities.sh)
 tracklab_script_test(planning_bounds planning_bounds.sh)
 tracklab_script_test(lane_widths lane_widths.sh)
+tracklab_script_test(program_cache program_cache.sh)
 tracklab_script_test(cli_polish cli_polish.sh)
 tracklab_script_test(bench_ceiling bench_ceiling.sh)
 tracklab_script_test(advise_volume advise_volume.sh)

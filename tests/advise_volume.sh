@@ -191,7 +191,11 @@ expect_status 2 "--majorant-grid is an option of a volume's medium" -- \
 expect_status 2 "none of the estimators has closed forms for an image" -- \
     advise --volume cloud --size 4x4 --cost-model 10,2 --estimators unbiased-ray-marching
 # Every run above gave --cost-model: none calibrated or kept a model.
-if [ ! -e "$XDG_CACHE_HOME" ]; then pass; else fail "--cost-model runs kept: $(ls -R cache)"; fi
+if [ ! -e "$XDG_CACHE_HOME/tracklab/cost-models.tsv" ]; then
+    pass
+else
+    fail "--cost-model runs kept: $(cat "$XDG_CACHE_HOME/tracklab/cost-models.tsv")"
+fi
 # Ray marching and the jackknife have no majorant of their own (their strata lie in the
 # majorant's depth, which every S scales alike): their S is 1, on one cell and on a grid.
 for grid in 1 8; do

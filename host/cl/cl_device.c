@@ -1,6 +1,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cl/cl_device.h"
 
+#include "cl/program_cache.h"
+
 #include "core/fail.h"
 #include "core/text.h"
 
@@ -416,12 +418,14 @@ static cl_program build_from_source(const struct cl_session *session,
     status = clBuildProgram(program, 1, &target->device, options, NULL, NULL);
     if (status != CL_SUCCESS)
         report_build_failure(program, target, options, status);
+    program_cache_store(program, target, tl_kernel_source, options);
     return program;
 }
 
 cl_program cl_build(const struct cl_session *session, const struct cl_target *target,
-                    const char *options)
+                    const char *options, int *kept_binary)
 {
+    int from_cache = 0;
     /* A test hook (tests/cli_errors.sh): a kernel that does not compile. */
     char broken[1024];
     if (getenv("TRACKLAB_TEST_BROKEN_KERNEL")) {
@@ -437,7 +441,10 @@ cl_program cl_build(const struct cl_session *session, const struct cl_target *ta
     if (program) {
         clRetainProgram(program); /* the caller's reference */
     } else {
-        program = build_from_source(session, target, options);
+        program = program_cache_load(session->context, target, tl_kernel_source, options);
+        from_cache = program != NULL;
+        if (!program)
+            program = build_from_source(session, target, options);
         if (kept.programs < MAX_KEPT_PROGRAMS && strlen(options) < sizeof kept.program[0].options) {
             struct kept_program *k = &kept.program[kept.programs];
             k->context = session->context;
@@ -448,5 +455,7 @@ cl_program cl_build(const struct cl_session *session, const struct cl_target *ta
         }
     }
     pthread_mutex_unlock(&kept.lock);
+    if (kept_binary)
+        *kept_binary = from_cache;
     return program;
 }

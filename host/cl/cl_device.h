@@ -91,9 +91,11 @@ void cl_session_open(struct cl_session *session, const struct cl_target *target)
 void cl_session_close(struct cl_session *session);
 
 /* The embedded kernel source built with options, once per context and options in a process
- * (later calls get the same program, retained: release it as one built); a build failure
- * exits with the device's name, the options and the compiler's log (status 1). */
+ * (later calls get the same program, retained: release it as one built), from the binary
+ * kept by an earlier process where there is one (cl/program_cache.h; *kept_binary, unless
+ * NULL, says whether it was); a build failure exits with the device's name, the options and
+ * the compiler's log (status 1). */
 cl_program cl_build(const struct cl_session *session, const struct cl_target *target,
-                    const char *options);
+                    const char *options, int *kept_binary);
 
 #endif

@@ -49,7 +49,7 @@ static void build_kernel(struct device_runner *r, int use_double,
              "-DTL_LANES=%d -DTL_SAMPLING=%u",
              estimator_ident(run->estimator), use_double, k->variant.accumulate, k->variant.lanes,
              run->sampling);
-    k->program = cl_build(&r->session, &r->target, k->options);
+    k->program = cl_build(&r->session, &r->target, k->options, &k->kept_binary);
     cl_int status;
     k->kernel = clCreateKernel(k->program, "tl_estimate", &status);
     CL_CHECK(status);
@@ -68,9 +68,9 @@ static void build_kernel(struct device_runner *r, int use_double,
 static tl_u32 measure_loop_cap(const struct device_runner *r)
 {
     enum { TRIPS = 1 << 20 };
-    cl_program program =
-        cl_build(&r->session, &r->target,
-                 "-cl-std=CL1.2 -DTL_LOOP_PROBE_ONLY -DTL_ACCUMULATE=TL_ACCUMULATE_FLOAT_FLOAT");
+    cl_program program = cl_build(
+        &r->session, &r->target,
+        "-cl-std=CL1.2 -DTL_LOOP_PROBE_ONLY -DTL_ACCUMULATE=TL_ACCUMULATE_FLOAT_FLOAT", NULL);
     cl_int status;
     cl_kernel kernel = clCreateKernel(program, "tl_loop_probe", &status);
     CL_CHECK(status);

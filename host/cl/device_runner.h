@@ -12,6 +12,7 @@ struct device_kernel {
     cl_mem configs, profile;
     struct kernel_variant variant;
     char options[256];
+    int kept_binary; /* the program came from the program cache */
 };
 
 struct device_runner {

@@ -1,5 +1,6 @@
 #include "cli/cost_cache.h"
 
+#include "core/cache_dir.h"
 #include "io/output_files.h"
 
 #include <errno.h>
@@ -7,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 enum { MAX_ENTRIES = 512, KEY_SIZE = 800, NAME_SIZE = 64, MAX_TERMS = 4, MAX_FIELDS = 8 };
 static const char UNMEASURED[] = "-"; /* a term not measured (an estimator off segments) */
@@ -26,13 +26,7 @@ static char path_text[4200], directory_text[4096];
 
 const char *cost_cache_path(void)
 {
-    const char *xdg = getenv("XDG_CACHE_HOME"), *home = getenv("HOME");
-    /* The XDG rule: a relative XDG_CACHE_HOME is invalid and ignored. */
-    if (xdg && xdg[0] == '/')
-        snprintf(directory_text, sizeof directory_text, "%s/tracklab", xdg);
-    else if (home && home[0])
-        snprintf(directory_text, sizeof directory_text, "%s/.cache/tracklab", home);
-    else
+    if (cache_directory(directory_text, sizeof directory_text) != 0)
         return NULL;
     snprintf(path_text, sizeof path_text, "%s/cost-models.tsv", directory_text);
     return path_text;
@@ -187,21 +181,6 @@ static int write_entries(const char *temp, void *data)
     return fclose(f) == 0 ? 0 : -1;
 }
 
-/* mkdir -p of the cache directory. */
-static int make_directory(char *dir)
-{
-    for (char *c = dir + 1; *c; c++) {
-        if (*c != '/')
-            continue;
-        *c = '\0';
-        int failed = mkdir(dir, 0777) != 0 && errno != EEXIST;
-        *c = '/';
-        if (failed)
-            return -1;
-    }
-    return mkdir(dir, 0777) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 int cost_cache_store(const char *device_key, const char *estimator, enum cost_medium medium,
                      const struct cost_model *model)
 {
@@ -216,7 +195,7 @@ int cost_cache_store(const char *device_key, const char *estimator, enum cost_me
     entries[i].medium = medium;
     entries[i].model = *model;
     const char *path = cost_cache_path();
-    if (!path || make_directory(directory_text) != 0 ||
+    if (!path || make_directories(directory_text) != 0 ||
         output_replace_now(path, write_entries, NULL) != 0) {
         fprintf(stderr,
                 "tracklab: warning: cannot keep the cost model in %s: %s; it will be "

@@ -202,8 +202,9 @@ static void report_kernels(const struct device_runner *runners, int count,
             device_kernel_describe(k, setup, d, variant, sizeof variant);
             fprintf(stderr,
                     "tracklab: device [%d] kernel for %d configurations: %s (build "
-                    "options %s)\n",
-                    runners[i].target.index, runners[i].classes[d].count, variant, k->options);
+                    "options %s%s)\n",
+                    runners[i].target.index, runners[i].classes[d].count, variant, k->options,
+                    k->kept_binary ? "; the binary kept by an earlier run" : "");
         }
 }
 

@@ -2,6 +2,7 @@
 #include "core/profile.h"
 
 #include "core/fail.h"
+#include "core/fnv.h"
 #include "core/segments.h"
 #include "core/text.h"
 
@@ -139,16 +140,6 @@ void profile_scale_to_transmittance(struct profile *p, double transmittance)
 }
 
 /* ---- CSV tables ---- */
-
-static uint64_t fnv1a(uint64_t hash, const void *bytes, size_t size)
-{
-    const unsigned char *b = bytes;
-    for (size_t i = 0; i < size; i++)
-        hash = (hash ^ b[i]) * 0x100000001b3u;
-    return hash;
-}
-
-static const uint64_t FNV_OFFSET = 0xcbf29ce484222325u;
 
 /* Little-endian bytes of a double, so the hash is the same on every machine. */
 static uint64_t hash_double(uint64_t hash, double value)
@@ -325,7 +316,7 @@ static void finish_table(struct profile *p)
 {
     check_knot_span(p);
     p->shape_min = p->shape_max = p->knot_g[0];
-    p->hash = FNV_OFFSET;
+    p->hash = FNV1A_OFFSET;
     for (int i = 0; i < p->knot_count; i++) {
         p->shape_min = fmin(p->shape_min, p->knot_g[i]);
         p->shape_max = fmax(p->shape_max, p->knot_g[i]);
@@ -356,7 +347,7 @@ void profile_load(struct profile *p, const char *spec)
         p->kind = builtins[index].kind;
         p->shape_min = tl_shape_double(p->kind, builtins[index].z_of_min);
         p->shape_max = tl_shape_double(p->kind, builtins[index].z_of_max);
-        p->hash = fnv1a(FNV_OFFSET, spec, strlen(spec));
+        p->hash = fnv1a(FNV1A_OFFSET, spec, strlen(spec));
         p->shape_unit = shape_unit(p->shape_max);
     } else if (looks_like_path(spec)) {
         read_table(p, spec);

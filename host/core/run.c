@@ -1,6 +1,7 @@
 #include "core/run.h"
 
 #include "core/clock.h"
+#include "core/fnv.h"
 #include "core/fail.h"
 #include "core/reference_math.h"
 
@@ -14,24 +15,16 @@ double run_transmittance(const struct run_definition *run)
     return exp(-run->profile.depth);
 }
 
-static uint64_t fnv(uint64_t h, const void *data, size_t size)
-{
-    const unsigned char *bytes = data;
-    for (size_t b = 0; b < size; b++)
-        h = (h ^ bytes[b]) * UINT64_C(0x100000001b3);
-    return h;
-}
-
 uint64_t run_ray_digest(const struct profile *ray)
 {
     int counts[2] = {ray->knot_count, ray->segment_count};
     size_t knots = (size_t)ray->knot_count * sizeof(double);
     size_t segments = (size_t)ray->segment_count * sizeof(double);
-    uint64_t h = fnv(UINT64_C(0xcbf29ce484222325), counts, sizeof counts);
-    h = fnv(fnv(h, ray->knot_z, knots), ray->knot_g, knots);
+    uint64_t h = fnv1a(FNV1A_OFFSET, counts, sizeof counts);
+    h = fnv1a(fnv1a(h, ray->knot_z, knots), ray->knot_g, knots);
     if (ray->segment_count > 0) {
-        h = fnv(h, ray->segment_z, segments + sizeof(double));
-        h = fnv(fnv(h, ray->segment_rate, segments), ray->segment_control, segments);
+        h = fnv1a(h, ray->segment_z, segments + sizeof(double));
+        h = fnv1a(fnv1a(h, ray->segment_rate, segments), ray->segment_control, segments);
     }
     return h;
 }
@@ -41,7 +34,7 @@ uint64_t run_image_digest(const struct profile *rays, int count)
     uint64_t h = UINT64_C(0xcbf29ce484222325);
     for (int i = 0; i < count; i++) {
         uint64_t r = run_ray_digest(&rays[i]);
-        h = fnv(h, &r, sizeof r);
+        h = fnv1a(h, &r, sizeof r);
     }
     return h;
 }
