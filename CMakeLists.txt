@@ -92,7 +92,32 @@ add_custom_target(git_revision
   BYPRODUCTS ${GIT_REVISION_C}
   COMMENT "Reading the git revision")
 
-add_library(tracklab_core STATIC
+# A copy of the tree that another build compiled may link that build's objects of the sources
+# it leaves as they were (tests/figure_toy_estimator.sh adds estimators to a copy and
+# compiles only what depends on them): TRACKLAB_PREBUILT_OBJECTS lists them, each named as
+# the other build named it (.../CMakeFiles/TARGET.dir/SOURCE.o); a source without one is
+# compiled.
+set(TRACKLAB_PREBUILT_OBJECTS "" CACHE STRING
+    "Objects of this tree's sources from another build of the same sources (a list), or empty")
+foreach(object ${TRACKLAB_PREBUILT_OBJECTS})
+  if(object MATCHES "\\.dir/(host/.+)\\.o$")
+    set("TRACKLAB_PREBUILT_${CMAKE_MATCH_1}" ${object})
+  endif()
+endforeach()
+# out: the sources, each replaced by its prebuilt object where there is one.
+function(tracklab_sources out)
+  set(chosen "")
+  foreach(source ${ARGN})
+    if(DEFINED "TRACKLAB_PREBUILT_${source}")
+      list(APPEND chosen "${TRACKLAB_PREBUILT_${source}}")
+    else()
+      list(APPEND chosen ${source})
+    endif()
+  endforeach()
+  set(${out} ${chosen} PARENT_SCOPE)
+endfunction()
+
+tracklab_sources(core_sources
   host/core/cache_dir.c
   host/core/clock.c
   host/core/columns.c
@@ -138,10 +163,9 @@ add_library(tracklab_core STATIC
   host/io/map_style.c
   host/io/png_file.c
   host/io/png_map.c
-  host/io/previews.c
-  ${KERNEL_SOURCE_C}
-  ${GENERATED_DIR}/map_style_table.c
-  ${GIT_REVISION_C})
+  host/io/previews.c)
+add_library(tracklab_core STATIC ${core_sources} ${KERNEL_SOURCE_C}
+                                 ${GENERATED_DIR}/map_style_table.c ${GIT_REVISION_C})
 add_dependencies(tracklab_core git_revision)
 target_include_directories(tracklab_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${GENERATED_DIR}
                                                 ${RANDOM123_INCLUDE_DIR})
@@ -165,22 +189,18 @@ find_path(BOOST_INCLUDE_DIR boost/version.hpp REQUIRED DOC "OpenVDB's headers ne
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)
 find_library(TBB_LIBRARY tbb REQUIRED)
 find_library(IMATH_LIBRARY Imath REQUIRED)
-# The two C++ units take half of an unoptimised build's time and depend on nothing of the
-# estimators: TRACKLAB_PREBUILT_VDB_OBJECTS names their objects as built from the same
-# sources by another build, to be linked instead of compiled again (the copy of the tree
-# that tests/figure_toy_estimator.sh builds with two more estimators).
-set(TRACKLAB_PREBUILT_VDB_OBJECTS "" CACHE STRING
-    "Objects of host/volume/*_file.cpp from a build of the same sources (a list), or empty")
-if(TRACKLAB_PREBUILT_VDB_OBJECTS)
-  set(VDB_FILE_OBJECTS ${TRACKLAB_PREBUILT_VDB_OBJECTS})
-else()
+# The two C++ units, behind their C interface; prebuilt (above), they are linked as objects.
+tracklab_sources(vdb_file_sources host/volume/nanovdb_file.cpp host/volume/openvdb_file.cpp)
+if(vdb_file_sources MATCHES "\\.cpp(;|$)") # not both prebuilt: both compiled
   add_library(tracklab_vdb_files OBJECT host/volume/nanovdb_file.cpp host/volume/openvdb_file.cpp)
   target_include_directories(tracklab_vdb_files SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR}
                                                                ${NANOVDB_INCLUDE_DIR} ${BOOST_INCLUDE_DIR})
   target_link_libraries(tracklab_vdb_files PRIVATE tracklab_core)
   set(VDB_FILE_OBJECTS $<TARGET_OBJECTS:tracklab_vdb_files>)
+else()
+  set(VDB_FILE_OBJECTS ${vdb_file_sources})
 endif()
-add_library(tracklab_volume STATIC
+tracklab_sources(volume_sources
   host/volume/builtin_volumes.c
   host/volume/device_grid.c
   host/volume/majorant_grid.c
@@ -188,13 +208,13 @@ add_library(tracklab_volume STATIC
   host/volume/volume.c
   host/volume/volume_ray.c
   host/volume/volume_source.c
-  host/volume/volume_view.c
-  ${VDB_FILE_OBJECTS})
+  host/volume/volume_view.c)
+add_library(tracklab_volume STATIC ${volume_sources} ${VDB_FILE_OBJECTS})
 target_link_libraries(tracklab_volume PUBLIC tracklab_core PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY}
                                                                    ${IMATH_LIBRARY})
 
 # The command line: a library (the fuzz harnesses drive its parser) and main.
-add_library(tracklab_cli STATIC
+tracklab_sources(cli_sources
   host/cli/arguments.c
   host/cli/command_advise.c
   host/cli/advise_calibrate.c
@@ -218,6 +238,7 @@ add_library(tracklab_cli STATIC
   host/cli/run_request.c
   host/cli/values.c
   host/cli/volume_request.c)
+add_library(tracklab_cli STATIC ${cli_sources})
 target_link_libraries(tracklab_cli PUBLIC tracklab_core tracklab_volume)
 set(TRACKLAB_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
     "Python with the project's plotting package (python/) and its requirements")
@@ -226,7 +247,10 @@ target_compile_definitions(tracklab_cli PRIVATE TRACKLAB_DEFAULT_PYTHON="${TRACK
 add_executable(tracklab host/cli/main.c)
 target_link_libraries(tracklab PRIVATE tracklab_cli)
 set_target_properties(tracklab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-if(TRACKLAB_PREBUILT_VDB_OBJECTS) # objects alone do not tell CMake to link the C++ runtime
+if(TRACKLAB_PREBUILT_OBJECTS) # a library of objects alone has no language of its own
+  set_target_properties(tracklab_core tracklab_volume tracklab_cli PROPERTIES LINKER_LANGUAGE C)
+endif()
+if(NOT TARGET tracklab_vdb_files) # objects alone do not tell CMake to link the C++ runtime
   set_target_properties(tracklab PROPERTIES LINKER_LANGUAGE CXX)
 endif()
 

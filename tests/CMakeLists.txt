@@ -6,9 +6,13 @@
 # the portability subset also on Mesa's rusticl where it is installed.
 
 set(TRACKLAB $<TARGET_FILE:tracklab>)
-# The build's own PoCL cache and program cache (host/cl/program_cache.h).
+# The build's own PoCL cache and program cache (host/cl/program_cache.h), and PoCL's
+# work-group function compiled once per kernel, not once per local size (a compile saved
+# wherever a test runs a second local size, some 90 s of a fresh clone's suite);
+# tests/work_group_specialization.sh holds it to the specialised build's bits.
 set(TEST_ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache"
-                     "TRACKLAB_PROGRAM_CACHE=${CMAKE_BINARY_DIR}/program-cache")
+                     "TRACKLAB_PROGRAM_CACHE=${CMAKE_BINARY_DIR}/program-cache"
+                     "POCL_WORK_GROUP_SPECIALIZATION=0")
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/pocl-cache)
 set(REFERENCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/reference)
 
@@ -67,6 +71,7 @@ tracklab_script_test(exr_matches_csv exr_matches_csv.sh $<TARGET_FILE:test_exr_m
 tracklab_script_test(identities identities.sh)
 tracklab_script_test(planning_bounds planning_bounds.sh)
 tracklab_script_test(lane_widths lane_widths.sh)
+tracklab_script_test(work_group_specialization work_group_specialization.sh)
 tracklab_script_test(program_cache program_cache.sh)
 tracklab_script_test(cli_polish cli_polish.sh)
 tracklab_script_test(bench_ceiling bench_ceiling.sh)
@@ -134,14 +139,15 @@ tracklab_script_test(figure_compose figure_compose.sh ${TRACKLAB_PYTHON})
 set_tests_properties(figure_compose PROPERTIES SKIP_RETURN_CODE 77)
 tracklab_script_test(figure_volume figure_volume.sh ${TRACKLAB_PYTHON})
 set_tests_properties(figure_volume PROPERTIES SKIP_RETURN_CODE 77)
-# The copy links this build's OpenVDB units where they are plain objects (a sanitized or
-# fuzzing build's need their runtime), joined by '|': TRACKLAB_PREBUILT_VDB_OBJECTS.
-set(TOY_VDB_OBJECTS "")
-if(TARGET tracklab_vdb_files AND NOT TRACKLAB_SANITIZE AND NOT TRACKLAB_FUZZ)
-  set(TOY_VDB_OBJECTS "$<JOIN:$<TARGET_OBJECTS:tracklab_vdb_files>,|>")
+# The copy links this build's objects of what the toys leave unchanged
+# (TRACKLAB_PREBUILT_OBJECTS) where they are plain objects: a sanitized or fuzzing build's
+# need their runtime.
+set(TOY_PREBUILT_FROM "")
+if(NOT TRACKLAB_SANITIZE AND NOT TRACKLAB_FUZZ)
+  set(TOY_PREBUILT_FROM ${CMAKE_BINARY_DIR})
 endif()
 tracklab_script_test(figure_toy_estimator figure_toy_estimator.sh ${TRACKLAB_PYTHON}
-                     ${CMAKE_SOURCE_DIR} ${TOY_VDB_OBJECTS})
+                     ${CMAKE_SOURCE_DIR} ${TOY_PREBUILT_FROM})
 set_tests_properties(figure_toy_estimator PROPERTIES SKIP_RETURN_CODE 77)
 set(PYTHON_GUARD
     "[ -x \"$0\" ] || { echo \"no Python at $0: skipped\"; [ -z \"$CI\" ] || exit 1; exit 77; }; exec \"$0\" \"$@\"")

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Adding an estimator is one file and one line: in a copy of the source tree,
-#   figure_toy_estimator.sh TRACKLAB PYTHON SOURCE_DIR [VDB_OBJECTS]
+#   figure_toy_estimator.sh TRACKLAB PYTHON SOURCE_DIR [BUILD_DIR]
 # adds two toy estimators (kernels/estimators/toy_*.h, made from delta.h, and a line each in
 # list.h), one declared unbiased and one biased, builds, and checks that tracklab
 # estimators (and --json) lists them, that they render, that ctest has their per-estimator
@@ -10,7 +10,7 @@
 . "$(dirname "$0")/lib.sh"
 PYTHON=${1:-}
 SOURCE=${2:-}
-VDB_OBJECTS=${3:-} # the suite's own build of the OpenVDB units, '|'-separated, or none
+PREBUILT_FROM=${3:-} # the suite's build directory, whose unchanged objects the copy links
 cd "$WORK" || exit 1
 if [ -z "$SOURCE" ] || [ ! -f "$SOURCE/kernels/estimators/list.h" ]; then
     echo "figure_toy_estimator: no source tree at '$SOURCE'" >&2
@@ -36,9 +36,20 @@ printf 'TL_ESTIMATOR(101, toy_biased)\nTL_ESTIMATOR(102, toy_unbiased)\n' \
 # Unoptimised (the property is what is built, not its speed): half the compile time; the
 # OpenVDB units, which do not depend on the estimators, linked from the suite's build where
 # it gives them: the other half.
+# The build's objects the copy may link: those whose sources include no estimator (their
+# dependency files say) and that do not name the source tree (__FILE__, the Python paths),
+# which a build of the copy would name differently; the rest is compiled.
+reusable=()
+if [ -n "$PREBUILT_FROM" ]; then
+    while read -r object; do
+        [ -f "$object.d" ] && ! grep -q 'kernels/estimators/' "$object.d" &&
+            ! grep -qF "$SOURCE/" "$object" && reusable+=("$object")
+    done < <(find "$PREBUILT_FROM/CMakeFiles" -path '*/tracklab_*.dir/host/*' -name '*.o')
+fi
+prebuilt=$(IFS=';' && echo "${reusable[*]}")
 if cmake -S src -B src/build -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG=-O0 \
     -DCMAKE_CXX_FLAGS_DEBUG=-O0 ${PYTHON:+-DTRACKLAB_PYTHON="$PYTHON"} \
-    ${VDB_OBJECTS:+-DTRACKLAB_PREBUILT_VDB_OBJECTS="${VDB_OBJECTS//|/;}"} >build.log 2>&1 &&
+    -DTRACKLAB_PREBUILT_OBJECTS="$prebuilt" >build.log 2>&1 &&
     cmake --build src/build --parallel 2 --target tracklab >>build.log 2>&1; then
     pass
 else
