@@ -338,6 +338,16 @@ def save_figure(fig, path, fmt, dpi):
                                                    metadata=metadata))
 
 
+def smallest_text_pt(fig):
+    """The smallest font size (pt) of the visible text in fig as last drawn (tick labels
+    exist only once drawn), None if it holds none: what the manifests record, so that the
+    7 pt rule is checked on the figures as written."""
+    from matplotlib.text import Text
+    sizes = [t.get_fontsize() for t in fig.findobj(Text)
+             if t.get_visible() and t.get_text().strip()]
+    return min(sizes) if sizes else None
+
+
 def save_palette_png(fig, path, dpi, colours=256):
     """The figure at dpi as a palette PNG (a third of the RGBA size), atomically."""
     from PIL import Image

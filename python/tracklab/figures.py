@@ -1218,7 +1218,8 @@ def write_figure(stem, fig, manifest, out, dpi, formats=FORMATS):
     """The figure in each format, and its manifest naming the files written."""
     for fmt in formats:
         P.save_figure(fig, out / f"{stem}.{fmt}", fmt, dpi)
-    manifest = dict(manifest, files={f: n for f, n in manifest["files"].items() if f in formats})
+    manifest = dict(manifest, files={f: n for f, n in manifest["files"].items() if f in formats},
+                    smallest_text_pt=P.smallest_text_pt(fig))
     P.save_json(manifest, out / f"{stem}.json")
 
 

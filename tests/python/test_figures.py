@@ -33,6 +33,7 @@ FIG_ROWS = {1: ["const", "ramp_up", "ramp_down", "step", "bump"],
 FIG_ROWS[3] = FIG_ROWS[1] + FIG_ROWS[2]
 PANELS = {1: 6, 2: 6, 3: 8}
 SIZE = (16, 12)
+WIDTHS = {"page": 7.0, "column": 3.4}  # inches, as the README promises
 
 data = Path(os.environ.get("TRACKLAB_FIGURE_SET") or WORK / "data")
 if not (data / "bump_T25.csv").is_file():
@@ -191,31 +192,21 @@ def t_pdfimages_native():
 
 
 def t_text_sizes():
-    """No text below 7 pt in any figure, both layouts (built in this process; figure 3 holds
-    every row of figures 1 and 2 in the grid builder's narrowest panels). Tick labels are
-    made without drawing (get_ticklabels), which a draw would only lay out."""
-    sys.path.insert(0, str(testlib.PACKAGE_DIR))
-    import matplotlib
-    matplotlib.use("Agg")
-    from matplotlib.text import Text
-    from tracklab import _plotting as P
-    from tracklab import figures as F
-    planes, _ = F.load_rrt(data, [3])
-    comp, _ = F.load_comparison(data)
-    small = []
-    with P.rc_context():
-        for layout in ("page", "column"):
-            built = [F.build_grid_figure(3, planes, layout, DPI)[0],
-                     F.build_figure4("4", comp, layout, DPI)[0]]
-            for fig in built:
-                assert abs(fig.get_size_inches()[0] - P.LAYOUT_WIDTHS[layout]) < 1e-9
-                for ax in fig.axes:
-                    ax.get_xticklabels()
-                    ax.get_yticklabels()
-                for t in fig.findobj(Text):
-                    if t.get_visible() and t.get_text().strip() and t.get_fontsize() < 7:
-                        small.append((layout, t.get_text(), t.get_fontsize()))
-    assert len(small) == 0, small[:5]
+    """No text below 7 pt in any figure as written, in both layouts: the manifests record
+    the smallest text as drawn (tick labels included), page layout from the composition
+    above, the column layout's narrowest panels (figure 3 holds every row of figures 1 and
+    2) and figure 4 composed here."""
+    col = WORK / "column-3-4"
+    p = figures("--data", data, "--out", col, "--dpi", DPI, "--figures", "3,4", "--layout",
+                "column", "--formats", "png")
+    assert p.returncode == 0 and not p.stderr, p.stderr
+    written = [(out, s, "page") for s in STEMS] + [
+        (col, s, "column") for s in ("figure3", "figure4", "figure4b")]
+    for d, stem, layout in written:
+        m = manifest(stem, d)
+        assert m["layout"] == layout and m["size_in"][0] == WIDTHS[layout], m
+        smallest = m["smallest_text_pt"]
+        assert smallest is not None and smallest >= 7, f"{d.name}/{stem}: text at {smallest} pt"
 
 
 def t_subsets_and_column_layout():
