@@ -32,9 +32,12 @@ __kernel void tl_loop_probe(__global tl_u32 *io)
 }
 
 /* Built with -DTL_LOOP_PROBE_ONLY, the program is the probe alone: one small program per
- * device, where in every estimator's own program PoCL compiled the probe once more. */
-#ifndef TL_LOOP_PROBE_ONLY
+ * device, where in every estimator's own program PoCL compiled the probe once more. With
+ * -DTL_CEILING_ONLY (and the estimator's options) it is bench's ceiling alone: in every
+ * estimator's program, keeping the program (host/cl/program_cache.h) compiled it too. */
+#if defined(TL_CEILING_ONLY)
 #include "tl_ceiling.h"
+#elif !defined(TL_LOOP_PROBE_ONLY)
 #include "tl_estimators.h"
 
 #define TL_DRIVER_NAME TL_ESTIMATOR_NAME
@@ -151,4 +154,4 @@ __kernel void tl_accumulate_check(__global const tl_real *weights, tl_u32 count,
 }
 
 #endif /* TL_TEST_KERNELS */
-#endif /* TL_LOOP_PROBE_ONLY */
+#endif /* TL_CEILING_ONLY, TL_LOOP_PROBE_ONLY */

@@ -4,6 +4,8 @@
 #include "core/fail.h"
 #include "core/run.h"
 
+#include <stdio.h>
+
 /* One run of `blocks` blocks on every work-item; returns its wall time. */
 static double run_once(struct device_runner *r, cl_kernel kernel, size_t items, tl_u32 blocks)
 {
@@ -21,8 +23,12 @@ void ceiling_measure(struct device_runner *r, int use_double, int repeat, double
     const struct device_kernel *k = &r->kernels[use_double];
     const struct config_class *c = &r->classes[use_double];
     const struct run_definition *run = r->setup->run;
+    /* The estimator's options (lanes, precision, sampling), the ceiling alone. */
+    char options[sizeof k->options + 32];
+    snprintf(options, sizeof options, "%s -DTL_CEILING_ONLY", k->options);
+    cl_program program = cl_build(&r->session, &r->target, options, NULL);
     cl_int status;
-    cl_kernel kernel = clCreateKernel(k->program, "tl_ceiling", &status);
+    cl_kernel kernel = clCreateKernel(program, "tl_ceiling", &status);
     CL_CHECK(status);
     /* Enough work-items to fill every compute unit many times over. */
     size_t items = (size_t)r->target.compute_units * 256u;
@@ -63,4 +69,5 @@ void ceiling_measure(struct device_runner *r, int use_double, int repeat, double
     out->flights = (int)flights;
     clReleaseMemObject(sums);
     clReleaseKernel(kernel);
+    clReleaseProgram(program);
 }
