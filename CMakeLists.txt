@@ -189,17 +189,31 @@ find_path(BOOST_INCLUDE_DIR boost/version.hpp REQUIRED DOC "OpenVDB's headers ne
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)
 find_library(TBB_LIBRARY tbb REQUIRED)
 find_library(IMATH_LIBRARY Imath REQUIRED)
-# The two C++ units, behind their C interface; prebuilt (above), they are linked as objects.
-tracklab_sources(vdb_file_sources host/volume/nanovdb_file.cpp host/volume/openvdb_file.cpp)
-if(vdb_file_sources MATCHES "\\.cpp(;|$)") # not both prebuilt: both compiled
-  add_library(tracklab_vdb_files OBJECT host/volume/nanovdb_file.cpp host/volume/openvdb_file.cpp)
-  target_include_directories(tracklab_vdb_files SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR}
-                                                               ${NANOVDB_INCLUDE_DIR} ${BOOST_INCLUDE_DIR})
+# The two C++ units, behind their C interface (volume/volume_file.h). NanoVDB's, header-only,
+# is linked in (as objects where prebuilt); OpenVDB's is a module the program loads on first
+# use (host/volume/openvdb_module.c), since loading libopenvdb cost every process some 50 ms.
+tracklab_sources(nanovdb_file_sources host/volume/nanovdb_file.cpp)
+if(nanovdb_file_sources MATCHES "\\.cpp$")
+  add_library(tracklab_vdb_files OBJECT host/volume/nanovdb_file.cpp)
+  target_include_directories(tracklab_vdb_files SYSTEM PRIVATE ${NANOVDB_INCLUDE_DIR})
   target_link_libraries(tracklab_vdb_files PRIVATE tracklab_core)
   set(VDB_FILE_OBJECTS $<TARGET_OBJECTS:tracklab_vdb_files>)
 else()
-  set(VDB_FILE_OBJECTS ${vdb_file_sources})
+  set(VDB_FILE_OBJECTS ${nanovdb_file_sources})
 endif()
+tracklab_sources(openvdb_module_sources host/volume/openvdb_file.cpp)
+add_library(tracklab_openvdb MODULE ${openvdb_module_sources})
+target_include_directories(tracklab_openvdb PRIVATE ${CMAKE_SOURCE_DIR}/host)
+target_include_directories(tracklab_openvdb SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR}
+                                                           ${BOOST_INCLUDE_DIR})
+target_link_libraries(tracklab_openvdb PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
+set_target_properties(tracklab_openvdb PROPERTIES PREFIX "" LINKER_LANGUAGE CXX
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+include(GNUInstallDirs)
+file(RELATIVE_PATH MODULE_DIR_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/tracklab)
+set_source_files_properties(host/volume/openvdb_module.c PROPERTIES COMPILE_DEFINITIONS
+                            TRACKLAB_MODULE_DIR_FROM_BIN="${MODULE_DIR_FROM_BIN}")
 tracklab_sources(volume_sources
   host/volume/builtin_volumes.c
   host/volume/device_grid.c
@@ -208,10 +222,10 @@ tracklab_sources(volume_sources
   host/volume/volume.c
   host/volume/volume_ray.c
   host/volume/volume_source.c
-  host/volume/volume_view.c)
+  host/volume/volume_view.c
+  host/volume/openvdb_module.c)
 add_library(tracklab_volume STATIC ${volume_sources} ${VDB_FILE_OBJECTS})
-target_link_libraries(tracklab_volume PUBLIC tracklab_core PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY}
-                                                                   ${IMATH_LIBRARY})
+target_link_libraries(tracklab_volume PUBLIC tracklab_core ${CMAKE_DL_LIBS})
 
 # The command line: a library (the fuzz harnesses drive its parser) and main.
 tracklab_sources(cli_sources
@@ -247,6 +261,7 @@ target_compile_definitions(tracklab_cli PRIVATE TRACKLAB_DEFAULT_PYTHON="${TRACK
 add_executable(tracklab host/cli/main.c)
 target_link_libraries(tracklab PRIVATE tracklab_cli)
 set_target_properties(tracklab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(tracklab tracklab_openvdb) # a program built is one that reads .vdb files
 if(TRACKLAB_PREBUILT_OBJECTS) # a library of objects alone has no language of its own
   set_target_properties(tracklab_core tracklab_volume tracklab_cli PROPERTIES LINKER_LANGUAGE C)
 endif()
@@ -264,8 +279,8 @@ add_custom_target(man_page ALL DEPENDS ${CMAKE_BINARY_DIR}/tracklab.1)
 
 # Installed: the program, its manual page, and the plotting package where the program looks
 # for it (PREFIX/share/tracklab/python, host/cli/python_tools.c).
-include(GNUInstallDirs)
 install(TARGETS tracklab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS tracklab_openvdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tracklab)
 install(FILES ${CMAKE_BINARY_DIR}/tracklab.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(DIRECTORY python/tracklab DESTINATION ${CMAKE_INSTALL_DATADIR}/tracklab/python
         PATTERN "__pycache__" EXCLUDE)

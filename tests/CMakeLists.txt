@@ -6,12 +6,14 @@
 # the portability subset also on Mesa's rusticl where it is installed.
 
 set(TRACKLAB $<TARGET_FILE:tracklab>)
-# The build's own PoCL cache and program cache (host/cl/program_cache.h), and PoCL's
+# The build's own PoCL cache, program cache (host/cl/program_cache.h) and OpenVDB module (the
+# test programs in tests/ have none beside them), and PoCL's
 # work-group function compiled once per kernel, not once per local size (a compile saved
 # wherever a test runs a second local size, some 90 s of a fresh clone's suite);
 # tests/work_group_specialization.sh holds it to the specialised build's bits.
 set(TEST_ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache"
                      "TRACKLAB_PROGRAM_CACHE=${CMAKE_BINARY_DIR}/program-cache"
+                     "TRACKLAB_OPENVDB_MODULE=$<TARGET_FILE:tracklab_openvdb>"
                      "POCL_WORK_GROUP_SPECIALIZATION=0")
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/pocl-cache)
 set(REFERENCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/reference)

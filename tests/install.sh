@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installing into a prefix: the program runs from there in any directory, with its manual
-# page and its plotting package where the program looks for them:
+# page, its OpenVDB module and its plotting package where the program looks for them:
 #   install.sh BUILD_DIR [PYTHON]   (PYTHON: the project's, for the plot; skipped without)
 set -u
 build=$1 python=${2:-}
@@ -37,6 +37,26 @@ else
     fail "the installed program does not render"
 fi
 if "$tracklab" plot --help >/dev/null 2>&1; then pass; else fail "plot --help"; fi
+# The OpenVDB reader, a module loaded on first use, found where the install put it; a
+# program without its module fails with the module named (exit 1), and does all else.
+if env -u TRACKLAB_OPENVDB_MODULE "$tracklab" volumes make cloud --out cloud.vdb &&
+    env -u TRACKLAB_OPENVDB_MODULE "$tracklab" volumes cloud.vdb | grep -q '^density: type float'; then
+    pass
+else
+    fail "the installed program does not write and read an OpenVDB file"
+fi
+cp "$tracklab" "$work/alone"
+env -u TRACKLAB_OPENVDB_MODULE "$work/alone" volumes cloud.vdb >/dev/null 2>"$work/alone.err"
+status=$?
+if [ "$status" -eq 1 ] && [ "$(wc -l <"$work/alone.err")" -eq 1 ] &&
+    grep -q 'cannot load the OpenVDB reader tracklab_openvdb.so: .*TRACKLAB_OPENVDB_MODULE' \
+        "$work/alone.err" &&
+    env -u TRACKLAB_OPENVDB_MODULE "$work/alone" render -q --profile bump --size 2x2 --samples 64 \
+        --csv alone.csv; then
+    pass
+else
+    fail "a program without its module: status $status, $(cat "$work/alone.err")"
+fi
 if [ -n "$python" ] && [ -x "$python" ]; then
     if TRACKLAB_PYTHON=$python "$tracklab" plot plane.csv --out panels.png >"$work/plot.log" 2>&1 &&
         [ -s panels.png ]; then

@@ -1,5 +1,6 @@
 /* The one translation unit that uses libopenvdb: grids listed and copied out, every
- * exception caught here. */
+ * exception caught here. Built as a module of its own (tracklab_openvdb.so), which the
+ * program loads on its first OpenVDB call (host/volume/openvdb_module.c). */
 #include "volume/library_call.hpp"
 #include "volume/volume_file.h"
 
@@ -88,9 +89,10 @@ openvdb::GridPtrVecPtr read_all(const char *path)
     return grids;
 }
 
-} // namespace
+/* The program's allocator, given at the module's entry. */
+void (*allocate_grid)(volume *v, const char *name, const volume_grid_info *info);
 
-extern "C" int openvdb_list(const char *path, volume_grid_info **grids, int *count, char *error)
+int list(const char *path, volume_grid_info **grids, int *count, char *error)
 {
     *grids = nullptr;
     *count = 0;
@@ -108,8 +110,8 @@ extern "C" int openvdb_list(const char *path, volume_grid_info **grids, int *cou
     });
 }
 
-extern "C" int openvdb_load(const char *path, const char *name, volume_grid_info *info, volume *v,
-                            char *note, char *error)
+int load(const char *path, const char *name, volume_grid_info *info, volume *v, char *note,
+         char *error)
 {
     note[0] = '\0';
     return library_call(error, "OpenVDB cannot read it", [&]() -> int {
@@ -129,7 +131,7 @@ extern "C" int openvdb_load(const char *path, const char *name, volume_grid_info
         describe(*grid, info);
         if (!info->scalar || !info->linear || info->active_voxels == 0)
             return 0; /* the caller refuses it, naming why */
-        volume_allocate_grid(v, name, info);
+        allocate_grid(v, name, info);
         if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) {
             copy_voxels(*f, v);
         } else if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(grid)) {
@@ -140,7 +142,7 @@ extern "C" int openvdb_load(const char *path, const char *name, volume_grid_info
     });
 }
 
-extern "C" int openvdb_write(const char *path, const volume *v, const char *name, char *error)
+int write(const char *path, const volume *v, const char *name, char *error)
 {
     return library_call(error, "OpenVDB cannot write it", [&]() -> int {
         openvdb::initialize();
@@ -164,4 +166,14 @@ extern "C" int openvdb_write(const char *path, const volume *v, const char *name
         openvdb::io::File(path).write({grid});
         return 0;
     });
+}
+
+} // namespace
+
+extern "C" void tracklab_openvdb_module_1(openvdb_module *module)
+{
+    allocate_grid = module->allocate_grid;
+    module->list = list;
+    module->load = load;
+    module->write = write;
 }

@@ -24,7 +24,9 @@ struct volume_grid_info {
     double index_to_world[3][4];    /* linear grids: world = A index + b */
 };
 
-/* Every grid of an OpenVDB file (*grids malloc'd, count in *count). */
+/* Every grid of an OpenVDB file (*grids malloc'd, count in *count). OpenVDB is loaded on the
+ * first of these three calls (host/volume/openvdb_module.c): linked into the program, its
+ * loading cost every process some 50 ms, most of a small render's start. */
 int openvdb_list(const char *path, struct volume_grid_info **grids, int *count, char *error);
 /* The grid called name: its info, and (scalar grids with linear transforms) its voxels
  * over the active bounding box into v. A double grid converts, with a line in note. */
@@ -38,6 +40,19 @@ int openvdb_write(const char *path, const struct volume *v, const char *grid, ch
 /* Allocates v for the grid's box of active voxels (filled with zeros), as both readers copy
  * voxels into it (host/volume/volume_source.c). */
 void volume_allocate_grid(struct volume *v, const char *name, const struct volume_grid_info *info);
+
+/* The OpenVDB module (tracklab_openvdb.so, host/volume/openvdb_file.cpp): its one symbol,
+ * OPENVDB_MODULE_ENTRY, takes the program's allocator and gives the three calls above. The
+ * name carries the interface's version, so that a module of another build does not load. */
+#define OPENVDB_MODULE_ENTRY "tracklab_openvdb_module_1"
+struct openvdb_module {
+    void (*allocate_grid)(struct volume *v, const char *name,
+                          const struct volume_grid_info *info); /* the program's */
+    int (*list)(const char *path, struct volume_grid_info **grids, int *count, char *error);
+    int (*load)(const char *path, const char *name, struct volume_grid_info *info, struct volume *v,
+                char *note, char *error);
+    int (*write)(const char *path, const struct volume *v, const char *grid, char *error);
+};
 
 int nanovdb_list(const char *path, struct volume_grid_info **grids, int *count, char *error);
 int nanovdb_load(const char *path, const char *name, struct volume_grid_info *info,
