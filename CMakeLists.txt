@@ -277,8 +277,9 @@ add_custom_command(
   COMMENT "Writing the manual page tracklab.1")
 add_custom_target(man_page ALL DEPENDS ${CMAKE_BINARY_DIR}/tracklab.1)
 
-# Installed: the program, its manual page, and the plotting package where the program looks
-# for it (PREFIX/share/tracklab/python, host/cli/python_tools.c).
+# Installed: the program, its manual page, its OpenVDB module (PREFIX/lib/tracklab,
+# host/volume/openvdb_module.c) and the plotting package where the program looks for it
+# (PREFIX/share/tracklab/python, host/cli/python_tools.c).
 install(TARGETS tracklab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS tracklab_openvdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tracklab)
 install(FILES ${CMAKE_BINARY_DIR}/tracklab.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

@@ -42,12 +42,15 @@ size=$(stat -c %s "$file")
 
 # A truncated file, then one with a byte of its binary changed: built again and rewritten.
 truncate -s $((size / 2)) "$file"
+# (The binary's size may differ from the first: PoCL puts in it every work-group function
+# its cache holds by then, and the suite's other tests add some.)
 if render truncated.csv rrt && ! kept truncated.csv && same_rows source.csv truncated.csv &&
-    [ "$(stat -c %s "$file")" -eq "$size" ]; then
+    render rewritten.csv rrt && kept rewritten.csv; then
     pass
 else
     fail "a truncated binary: loaded, or not built and kept again"
 fi
+size=$(stat -c %s "$file")
 printf 'x' | dd of="$file" bs=1 seek=$((size - 100)) conv=notrunc 2>/dev/null
 if render damaged.csv rrt && ! kept damaged.csv && same_rows source.csv damaged.csv &&
     render after.csv rrt && kept after.csv; then

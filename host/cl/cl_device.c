@@ -347,6 +347,7 @@ struct kept_program {
     cl_context context;
     char options[1024];
     cl_program program;
+    int from_cache; /* loaded from the program cache's binary */
 };
 
 static struct {
@@ -425,7 +426,6 @@ static cl_program build_from_source(const struct cl_session *session,
 cl_program cl_build(const struct cl_session *session, const struct cl_target *target,
                     const char *options, int *kept_binary)
 {
-    int from_cache = 0;
     /* A test hook (tests/cli_errors.sh): a kernel that does not compile. */
     char broken[1024];
     if (getenv("TRACKLAB_TEST_BROKEN_KERNEL")) {
@@ -434,10 +434,13 @@ cl_program cl_build(const struct cl_session *session, const struct cl_target *ta
     }
     pthread_mutex_lock(&kept.lock);
     cl_program program = NULL;
+    int from_cache = 0;
     for (int i = 0; i < kept.programs && !program; i++)
         if (kept.program[i].context == session->context &&
-            strcmp(kept.program[i].options, options) == 0)
+            strcmp(kept.program[i].options, options) == 0) {
             program = kept.program[i].program;
+            from_cache = kept.program[i].from_cache;
+        }
     if (program) {
         clRetainProgram(program); /* the caller's reference */
     } else {
@@ -450,6 +453,7 @@ cl_program cl_build(const struct cl_session *session, const struct cl_target *ta
             k->context = session->context;
             strcpy(k->options, options);
             k->program = program;
+            k->from_cache = from_cache;
             kept.programs++;
             clRetainProgram(program); /* the table's reference */
         }
