@@ -33,12 +33,10 @@ sed -i 's/\.unbiased = 0,/.unbiased = 1,/' src/kernels/estimators/toy_unbiased.h
 printf 'TL_ESTIMATOR(101, toy_biased)\nTL_ESTIMATOR(102, toy_unbiased)\n' \
     >>src/kernels/estimators/list.h
 
-# Unoptimised (the property is what is built, not its speed): half the compile time; the
-# OpenVDB units, which do not depend on the estimators, linked from the suite's build where
-# it gives them: the other half.
-# The build's objects the copy may link: those whose sources include no estimator (their
-# dependency files say) and that do not name the source tree (__FILE__, the Python paths),
-# which a build of the copy would name differently; the rest is compiled.
+# Unoptimised (the property is what is built, not its speed), and linking the suite's
+# objects where they would come out the same: those whose sources include no estimator
+# (their dependency files say) and that do not name the source tree (__FILE__, the Python
+# paths), which the copy names differently. The rest, some 12 units, is compiled.
 reusable=()
 if [ -n "$PREBUILT_FROM" ]; then
     while read -r object; do
