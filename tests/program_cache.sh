@@ -50,8 +50,10 @@ if render truncated.csv rrt && ! kept truncated.csv && same_rows source.csv trun
 else
     fail "a truncated binary: loaded, or not built and kept again"
 fi
-size=$(stat -c %s "$file")
-printf 'x' | dd of="$file" bs=1 seek=$((size - 100)) conv=notrunc 2>/dev/null
+offset=$(($(stat -c %s "$file") - 100))
+byte=$(od -An -tu1 -j "$offset" -N 1 "$file" | tr -d ' ')
+# shellcheck disable=SC2059 # the format is the flipped byte, in octal
+printf "\\$(printf %03o $((byte ^ 255)))" | dd of="$file" bs=1 seek="$offset" conv=notrunc 2>/dev/null
 if render damaged.csv rrt && ! kept damaged.csv && same_rows source.csv damaged.csv &&
     render after.csv rrt && kept after.csv; then
     pass
