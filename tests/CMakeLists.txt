@@ -7,10 +7,10 @@
 
 set(TRACKLAB $<TARGET_FILE:tracklab>)
 # The build's own PoCL cache, program cache (host/cl/program_cache.h) and OpenVDB module (the
-# test programs in tests/ have none beside them), and PoCL's
-# work-group function compiled once per kernel, not once per local size (a compile saved
-# wherever a test runs a second local size, some 90 s of a fresh clone's suite);
-# tests/work_group_specialization.sh holds it to the specialised build's bits.
+# test programs in tests/ have none beside them), and PoCL's work-group function compiled
+# once per kernel, not once per local size (a compile saved wherever a test runs a second
+# local size, some 90 s of a cold suite's test time); tests/work_group_specialization.sh
+# holds it to the specialised build's bits.
 set(TEST_ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache"
                      "TRACKLAB_PROGRAM_CACHE=${CMAKE_BINARY_DIR}/program-cache"
                      "TRACKLAB_OPENVDB_MODULE=$<TARGET_FILE:tracklab_openvdb>"
