@@ -84,7 +84,8 @@ assert run > 20, run' grid.csv table.csv && pass || fail "grid and table lookups
 
 # Bad input: a grid beyond the device's largest allocation dense and as bricks, the
 # option without a volume, an unknown word, partial results (which do not record the lookup)
-# and --resume (which takes the run from its file).
+# and --resume (which takes the run from its file, or with --volume continues a part whose
+# lookups it does not record).
 TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 "the volume's 64x64x64 voxels need 1203084 bytes \
 on the device dense and 646020 as 8^3 bricks, beyond the largest allocation" \
     -- render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
@@ -100,4 +101,10 @@ expect_status 2 "--partial is not available with --lookup grid yet" -- \
     render --volume cloud --ray 0.5,0.5 --lookup grid --partial p.tlp
 expect_status 2 "takes the run from the file: drop --lookup" -- \
     render --resume "$WORK/none.tlp" --lookup grid --csv x.csv
+# With --volume a resume builds the run from the options: a part of table lookups would go
+# on with grid lookups.
+"$TRACKLAB" render -q --volume cloud --ray 0.5,0.5 --samples 2048 --partial "$WORK/part.tlp"
+expect_status 2 "--resume is not available with --lookup grid yet" -- \
+    render --volume cloud --ray 0.5,0.5 --samples 4096 --lookup grid --resume "$WORK/part.tlp" \
+    --csv x.csv
 finish

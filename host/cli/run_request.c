@@ -386,7 +386,7 @@ static void set_kernel_requests(struct run_request *r, const struct parsed_args 
 static void set_lookup(struct run_request *r, const struct parsed_args *args)
 {
     static const char *const lookups[] = {"table", "grid", NULL};
-    static const int unrecorded[] = {OPT_PARTIAL, OPT_CHECKPOINT, OPT_SNAPSHOTS};
+    static const int unrecorded[] = {OPT_PARTIAL, OPT_CHECKPOINT, OPT_SNAPSHOTS, OPT_RESUME};
     if (!args->value[OPT_LOOKUP] || parse_choice("--lookup", args->value[OPT_LOOKUP], lookups) == 0)
         return;
     /* A partial result does not record the lookup, so a resume or merge would mix them. */
