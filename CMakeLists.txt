@@ -118,7 +118,7 @@ function(tracklab_sources out)
 endfunction()
 
 tracklab_sources(core_sources
-  host/core/cache_dir.c
+  host/core/places.c
   host/core/clock.c
   host/core/columns.c
   host/core/estimator.c

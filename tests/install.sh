@@ -57,6 +57,16 @@ if [ "$status" -eq 1 ] && [ "$(wc -l <"$work/alone.err")" -eq 1 ] &&
 else
     fail "a program without its module: status $status, $(cat "$work/alone.err")"
 fi
+# Writing a .vdb without the module: exit 1, and nothing left, not even a temporary file.
+mkdir "$work/made" && cd "$work/made" || exit 1
+env -u TRACKLAB_OPENVDB_MODULE "$work/alone" volumes make cloud --out made.vdb 2>/dev/null
+status=$?
+if [ "$status" -eq 1 ] && [ -z "$(ls -A)" ]; then
+    pass
+else
+    fail "volumes make without the module: status $status, left: $(ls -A | tr '\n' ' ')"
+fi
+cd "$work/elsewhere" || exit 1
 if [ -n "$python" ] && [ -x "$python" ]; then
     if TRACKLAB_PYTHON=$python "$tracklab" plot plane.csv --out panels.png >"$work/plot.log" 2>&1 &&
         [ -s panels.png ]; then

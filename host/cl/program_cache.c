@@ -1,7 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cl/program_cache.h"
 
-#include "core/cache_dir.h"
+#include "core/places.h"
 #include "core/fnv.h"
 
 #include <limits.h>

@@ -4,7 +4,7 @@
  *
  * A binary is kept per source, build options and device (name, platform and its version,
  * device and driver versions), in $TRACKLAB_PROGRAM_CACHE if set (set and empty: nothing
- * is kept), else in the user's cache directory's programs/ (core/cache_dir.h). The file
+ * is kept), else in the user's cache directory's programs/ (core/places.h). The file
  * holds a second digest of the same key and a digest of the binary, both checked before
  * the driver sees it; one that does not match or load (a truncated or damaged file, another
  * driver's binary) is removed and the program is built from source. Like the driver's own

@@ -1,6 +1,6 @@
 #include "cli/cost_cache.h"
 
-#include "core/cache_dir.h"
+#include "core/places.h"
 #include "io/output_files.h"
 
 #include <errno.h>

@@ -3,6 +3,7 @@
 #include "cli/commands.h"
 
 #include "core/fail.h"
+#include "core/places.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -40,16 +41,10 @@ static int is_directory(const char *path)
 static const char *installed_module_dir(void)
 {
     static char dir[PATH_MAX + 64];
-    char exe[PATH_MAX];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0)
+    char program[PATH_MAX];
+    if (program_directory(program, sizeof program) != 0)
         return NULL;
-    exe[n] = '\0';
-    char *slash = strrchr(exe, '/');
-    if (!slash)
-        return NULL;
-    *slash = '\0';
-    snprintf(dir, sizeof dir, "%s/../share/tracklab/python", exe);
+    snprintf(dir, sizeof dir, "%s/../share/tracklab/python", program);
     return is_directory(dir) ? dir : NULL;
 }
 

@@ -1,11 +1,13 @@
 #define _POSIX_C_SOURCE 200809L
-#include "core/cache_dir.h"
+#include "core/places.h"
 
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 int cache_directory(char *dir, size_t size)
 {
@@ -18,6 +20,21 @@ int cache_directory(char *dir, size_t size)
     else
         return -1;
     return n < 0 || (size_t)n >= size ? -1 : 0;
+}
+
+int program_directory(char *dir, size_t size)
+{
+    if (size < 2)
+        return -1;
+    ssize_t n = readlink("/proc/self/exe", dir, size - 1);
+    if (n <= 0 || (size_t)n == size - 1) /* a full buffer may hold a cut path */
+        return -1;
+    dir[n] = '\0';
+    char *slash = strrchr(dir, '/');
+    if (!slash)
+        return -1;
+    *slash = '\0';
+    return 0;
 }
 
 int make_directories(const char *path)

@@ -1,5 +1,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include "core/fail.h"
+#include "core/places.h"
 #include "volume/volume_file.h"
 
 #include <dlfcn.h>
@@ -7,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* Where the module is: TRACKLAB_OPENVDB_MODULE, else beside the program (the build tree),
  * else where an install puts it relative to the program (TRACKLAB_MODULE_DIR_FROM_BIN, from
@@ -29,13 +29,10 @@ static void *open_module(char *tried, size_t size)
         return handle;
     }
     char program[PATH_MAX];
-    ssize_t n = readlink("/proc/self/exe", program, sizeof program - 1);
-    if (n <= 0) {
+    if (program_directory(program, sizeof program) != 0) {
         snprintf(tried, size, "no path of the program (/proc/self/exe)");
         return NULL;
     }
-    program[n] = '\0';
-    *strrchr(program, '/') = '\0';
     const char *dirs[] = {"", "/" TRACKLAB_MODULE_DIR_FROM_BIN};
     tried[0] = '\0';
     for (size_t i = 0; i < sizeof dirs / sizeof dirs[0]; i++) {
