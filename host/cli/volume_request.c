@@ -111,13 +111,6 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
     free(mu);
 }
 
-static const char *const CONTROL_NAMES[] = {"none", "mean", "mid", "min", NULL};
-
-const char *control_kind_name(enum control_kind kind)
-{
-    return CONTROL_NAMES[kind];
-}
-
 enum control_kind parse_control_kind(const char *text)
 {
     return (enum control_kind)parse_choice("--control", text, CONTROL_NAMES);

@@ -5,6 +5,7 @@
 
 #include "cli/arguments.h"
 #include "core/profile.h"
+#include "core/run.h"
 
 /* Whether the options name a volume; usage errors for volume options without --volume,
  * or --volume beside --profile. */
@@ -29,12 +30,7 @@ float *volume_request_grid(const struct parsed_args *args, size_t *values);
 /* --ray's point (u, v) (default 0.5,0.5). */
 void volume_request_ray_point(const struct parsed_args *args, double point[2]);
 
-/* The kinds of control a majorant grid's cell gives a segment (--control): 0 (ratio
- * tracking), the mean of mu over the cell, the midpoint of its minorant and bound, the
- * minorant. */
-enum control_kind { CONTROL_NONE, CONTROL_MEAN, CONTROL_MID, CONTROL_MIN, CONTROL_KINDS };
-const char *control_kind_name(enum control_kind kind);
-/* --control's word; another is a usage error. */
+/* --control's word (core/run.h's CONTROL_NAMES); another is a usage error. */
 enum control_kind parse_control_kind(const char *text);
 /* --majorant-grid N (a whole number from 1; the volume's limit is checked where the grid
  * is built) and --majorant-scale S (in (0, 1e6]); others are usage errors. */

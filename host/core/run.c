@@ -10,6 +10,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+const char *const CONTROL_NAMES[CONTROL_KINDS + 1] = {"none", "mean", "mid", "min", NULL};
+
+const char *control_kind_name(enum control_kind kind)
+{
+    return CONTROL_NAMES[kind];
+}
+
 double run_transmittance(const struct run_definition *run)
 {
     return exp(-run->profile.depth);

@@ -12,6 +12,13 @@
 
 #include <stdint.h>
 
+/* The kinds of control a majorant grid's cell gives a segment (--control): 0 (ratio
+ * tracking), the mean of mu over the cell, the midpoint of its minorant and bound, the
+ * minorant. Their words, NULL-terminated, are --control's and the partial results'. */
+enum control_kind { CONTROL_NONE, CONTROL_MEAN, CONTROL_MID, CONTROL_MIN, CONTROL_KINDS };
+extern const char *const CONTROL_NAMES[CONTROL_KINDS + 1];
+const char *control_kind_name(enum control_kind kind);
+
 /* What defines an image run's medium beyond its rays, as its partial results record it: a
  * merge or a resume rebuilds the run from them and refuses parts of another medium. */
 struct image_source {

@@ -201,8 +201,6 @@ static void check_snapshots(const struct partial *p, const char *name)
 
 /* ---- an image run's medium ---- */
 
-static const char *const CONTROLS[] = {"none", "mean", "mid", "min"};
-
 /* The header's image fields, each as the command line would have taken it. */
 static void image_source_of(const struct partial *p, const char *name, struct run_definition *run)
 {
@@ -228,14 +226,14 @@ static void image_source_of(const struct partial *p, const char *name, struct ru
                        "(damaged or crafted)",
                        name, e->name, m->majorant_grid, text_number(m->majorant_scale));
     int control = -1;
-    for (int k = 0; k < 4; k++)
-        if (strcmp(text_of(p, "control"), CONTROLS[k]) == 0)
+    for (int k = 0; k < CONTROL_KINDS; k++)
+        if (strcmp(text_of(p, "control"), CONTROL_NAMES[k]) == 0)
             control = k;
     int takes_control = estimator_param_index(e, "mu_c") >= 0;
     if (control < 0 || (!takes_control && control != 0))
         tl_usage_error("partial result %s: its control '%s' is not one %s takes", name,
                        text_quoted(text_of(p, "control")), e->name);
-    snprintf(m->control, sizeof m->control, "%s", CONTROLS[control]);
+    snprintf(m->control, sizeof m->control, "%s", CONTROL_NAMES[control]);
     double empty = number_of(p, "empty_rays");
     if (!is_whole(empty, 0, (double)plane_size(&run->plane)))
         tl_usage_error("partial result %s: its empty_rays is missing or more than its %dx%d rays",
