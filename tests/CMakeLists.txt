@@ -132,6 +132,8 @@ set_tests_properties(rusticl PROPERTIES SKIP_RETURN_CODE 77)
 
 tracklab_script_test(gpu_reference gpu_reference.sh $<TARGET_FILE:check_plane> ${REFERENCE_DIR})
 set_tests_properties(gpu_reference PROPERTIES SKIP_RETURN_CODE 77)
+tracklab_script_test(gpu_volume gpu_volume.sh $<TARGET_FILE:check_plane>)
+set_tests_properties(gpu_volume PROPERTIES SKIP_RETURN_CODE 77)
 
 # The Python side (loader, figures, plots); skipped (exit 77) without the project's .venv,
 # a failure instead under CI (tests/skip.sh).
