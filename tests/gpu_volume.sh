@@ -7,7 +7,8 @@
 #   gpu_volume.sh TRACKLAB CHECK_PLANE [DEVICE]   (exit 77 when no GPU is listed)
 # DEVICE runs the same checks on another device (`cpu` checks this script itself).
 . "$(dirname "$0")/lib.sh"
-check_plane=$1 device=${2:-}
+# Absolute paths, so that the command of the README works from the repository's root.
+TRACKLAB=$(realpath "$TRACKLAB") check_plane=$(realpath "$1") device=${2:-}
 cd "$WORK" || exit 1
 
 if [ -z "$device" ]; then
