@@ -311,6 +311,12 @@ def run_all(work):
     check(out.returncode == 0 and "type double" in out.stdout and
           "grid 'density' is double: loaded as float" in out.stderr,
           f"a double grid loads with a note: {out.returncode} {out.stdout} {out.stderr}")
+    # A process reads its volume once, however many questions it asks of it: an image's
+    # rays and its grid lookups (and advise's runs, one per estimator) print one note.
+    out = run(TRACKLAB, "render", "--volume", double + ":density", "--size", "4x4",
+              "--samples", "1024", "--lookup", "grid", "--csv", os.path.join(work, "d.csv"))
+    check(out.returncode == 0 and out.stderr.count("loaded as float") == 1,
+          f"the double grid read once by an image with grid lookups: {out.stderr}")
 
     # The built-ins written through OpenVDB: read back, they are the built-ins bit for bit,
     # and pyopenvdb's reference agrees with them.

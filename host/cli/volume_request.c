@@ -49,6 +49,28 @@ static void parse_ray(const char *text, double *u, double *v)
                        text_quoted(text));
 }
 
+/* The volume spec names, read once per process: advise builds a run for each of its
+ * estimators, and an image's grid lookups and majorant grids ask again, all of the same
+ * file, which may take seconds to read. The voxels stay until the process exits; callers
+ * get the volume with them shared, read-only, and free nothing. */
+static struct volume read_once(const char *spec)
+{
+    static struct volume volume;
+    static char *read_spec;
+    if (!read_spec || strcmp(read_spec, spec) != 0) {
+        if (read_spec)
+            volume_free(&volume);
+        free(read_spec);
+        read_spec = NULL;
+        volume_open(&volume, spec, NULL);
+        read_spec = malloc(strlen(spec) + 1);
+        if (!read_spec)
+            tl_runtime_error("out of memory for a volume's name");
+        strcpy(read_spec, spec);
+    }
+    return volume;
+}
+
 /* The volume, its view and the ray point the options name (the point's defaults 0.5,0.5). */
 static void open_view(const struct parsed_args *args, struct volume *volume,
                       struct volume_view *view, double *u, double *w)
@@ -70,7 +92,7 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
         tl_usage_error("--volume %s: the name is not UTF-8 text (or holds control "
                        "characters), which the outputs' metadata must be; rename the file",
                        text_quoted(spec));
-    volume_open(volume, spec, NULL);
+    *volume = read_once(spec);
     if (volume_spec_is_file(spec))
         output_plan_input("--volume", spec);
     volume->density_scale = scale;
@@ -225,7 +247,6 @@ void volume_request_profile(const struct parsed_args *args, struct profile *prof
     double u, w;
     open_view(args, &volume, &view, &u, &w);
     ray_profile(args, &volume, &view, u, w, profile);
-    volume_free(&volume);
 }
 
 /* The view's rays through the pixel centres of a width x height image, row by row. */
@@ -255,7 +276,6 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
     open_view(args, &volume, &view, &u, &w);
     *profiles = allocate_rays(width, height);
     image_rays(args, &volume, &view, width, height, *profiles);
-    volume_free(&volume);
     int count = 0;
     double deepest = 0.0;
     *empty = 0;
@@ -289,7 +309,6 @@ float *volume_request_grid(const struct parsed_args *args, size_t *values)
     double u, w;
     open_view(args, &volume, &view, &u, &w);
     float *grid = device_grid_build(&volume, values);
-    volume_free(&volume);
     return grid;
 }
 
@@ -328,7 +347,6 @@ struct opened_volume *volume_request_open(const struct parsed_args *args)
 
 void volume_request_close(struct opened_volume *v)
 {
-    volume_free(&v->volume);
     free(v);
 }
 
@@ -447,7 +465,6 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
      * (their optical depths, core/run.c); the constants then only describe the volume. */
     global_constants(&grid, &view, kind, m->majorant_scale, &m->majorant, &m->control);
     majorant_grid_free(&grid);
-    volume_free(&volume);
     m->densest = -1;
     for (int i = 0; i < m->count; i++) {
         const struct profile *p = &m->rays[i];
