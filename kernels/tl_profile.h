@@ -136,19 +136,41 @@ TL_FUNC tl_real tl_table_eval(const tl_profile *p, tl_real z)
     return p->knot_g[lo] + t * (p->knot_g[lo + 1] - p->knot_g[lo]);
 }
 
-/* The bricked layout's voxel at bordered coordinates q. */
-TL_FUNC tl_real tl_grid_brick_voxel(TL_GLOBAL const float *grid, const int q[3])
+/* The bricked layout's voxel at bordered coordinates q (bricks: where the bricks start). */
+TL_FUNC TL_GLOBAL const float *tl_grid_brick_voxel(TL_GLOBAL const float *grid,
+                                                   TL_GLOBAL const float *bricks, const int q[3])
 {
-    size_t b0 = (size_t)grid[4], b1 = (size_t)grid[5], b2 = (size_t)grid[6];
+    size_t b0 = (size_t)grid[4], b1 = (size_t)grid[5];
     size_t brick = ((size_t)(q[2] / TL_GRID_BRICK) * b1 + (size_t)(q[1] / TL_GRID_BRICK)) * b0 +
                    (size_t)(q[0] / TL_GRID_BRICK);
     size_t inside =
         ((size_t)(q[2] % TL_GRID_BRICK) * TL_GRID_BRICK + (size_t)(q[1] % TL_GRID_BRICK)) *
             TL_GRID_BRICK +
         (size_t)(q[0] % TL_GRID_BRICK);
-    size_t bricks = TL_GRID_HEADER + b0 * b1 * b2;
     size_t number = (size_t)grid[TL_GRID_HEADER + brick];
-    return (tl_real)grid[bricks + number * TL_GRID_BRICK * TL_GRID_BRICK * TL_GRID_BRICK + inside];
+    return bricks + number * TL_GRID_BRICK * TL_GRID_BRICK * TL_GRID_BRICK + inside;
+}
+
+/* From the bricked layout, the eight corners of the cell whose first corner is at bordered
+ * coordinates q, corner c at q + (c & 1, c >> 1 & 1, c >> 2). Where the cell lies in one
+ * brick (7 of the 8 positions per axis) its number is read once, else once per corner. */
+TL_FUNC void tl_grid_brick_corners(TL_GLOBAL const float *grid, const int q[3], tl_real out[8])
+{
+    TL_GLOBAL const float *bricks =
+        grid + TL_GRID_HEADER + (size_t)grid[4] * (size_t)grid[5] * (size_t)grid[6];
+    int last = TL_GRID_BRICK - 1;
+    if (q[0] % TL_GRID_BRICK != last && q[1] % TL_GRID_BRICK != last &&
+        q[2] % TL_GRID_BRICK != last) {
+        TL_GLOBAL const float *first = tl_grid_brick_voxel(grid, bricks, q);
+        for (int corner = 0; corner < 8; corner++)
+            out[corner] = (tl_real)first[(corner & 1) + (corner >> 1 & 1) * TL_GRID_BRICK +
+                                         (corner >> 2) * TL_GRID_BRICK * TL_GRID_BRICK];
+        return;
+    }
+    for (int corner = 0; corner < 8; corner++) {
+        int at[3] = {q[0] + (corner & 1), q[1] + (corner >> 1 & 1), q[2] + (corner >> 2)};
+        out[corner] = (tl_real)*tl_grid_brick_voxel(grid, bricks, at);
+    }
 }
 
 /* Trilinear interpolation of the voxels at box coordinates p (voxel centres at whole
@@ -168,17 +190,20 @@ TL_FUNC tl_real tl_grid_trilinear(TL_GLOBAL const float *grid, const tl_real p[3
         base += (size_t)q[a] * stride[a];
         f[a] = x - low;
     }
+    tl_real corners[8];
+    if (dense)
+        for (int corner = 0; corner < 8; corner++)
+            corners[corner] =
+                (tl_real)grid[base + (size_t)(corner & 1) + (size_t)(corner >> 1 & 1) * stride[1] +
+                              (size_t)(corner >> 2) * stride[2]];
+    else
+        tl_grid_brick_corners(grid, q, corners);
     tl_real value = (tl_real)0;
     for (int corner = 0; corner < 8; corner++) {
         int dx = corner & 1, dy = corner >> 1 & 1, dz = corner >> 2;
         tl_real w = (dx ? f[0] : (tl_real)1 - f[0]) * (dy ? f[1] : (tl_real)1 - f[1]) *
                     (dz ? f[2] : (tl_real)1 - f[2]);
-        int at[3] = {q[0] + dx, q[1] + dy, q[2] + dz};
-        value +=
-            w * (dense
-                     ? (tl_real)
-                           grid[base + (size_t)dx + (size_t)dy * stride[1] + (size_t)dz * stride[2]]
-                     : tl_grid_brick_voxel(grid, at));
+        value += w * corners[corner];
     }
     return value;
 }
