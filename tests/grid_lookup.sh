@@ -91,6 +91,14 @@ on the device dense and 646020 as 8^3 bricks, beyond the largest allocation" \
     -- render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
 TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 "(1000 bytes): give --lookup table" -- \
     render --volume cloud --ray 0.5,0.5 --size 4x4 --samples 1000 --lookup grid --csv x.csv
+# More bricks than the index's floats number exactly (2^24, lowered by the test hook): refused
+# as bad input before anything runs, with the count.
+TRACKLAB_TEST_MAX_ALLOC=1000000 TRACKLAB_TEST_MAX_BRICKS=100 expect_status 2 "the volume's \
+64x64x64 voxels fill 314 bricks of 8^3, beyond the largest allocation of device [0]" -- \
+    render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
+TRACKLAB_TEST_MAX_ALLOC=1000000 TRACKLAB_TEST_MAX_BRICKS=100 expect_status 2 "more than the \
+100 the bricks' index numbers: give --lookup table" -- \
+    render --volume cloud --ray 0.5,0.5 --size 4x4 --samples 1000 --lookup grid --csv x.csv
 expect_status 2 "--lookup is an option of a volume's medium: give --volume" -- \
     render --profile bump --lookup grid --csv x.csv
 expect_status 2 "--lookup 'trilinear' must be one of table, grid" -- \

@@ -160,15 +160,42 @@ static void check_layout(const struct cl_target *target, const struct volume *v,
     }
 }
 
+/* The count grid_brick_values gives: the layout's length, the zero brick first and every
+ * other brick with a non-zero value, each named once by the index. */
+static void check_brick_count(const struct volume *v, const float *bricks, size_t values,
+                              size_t count)
+{
+    enum { BRICK_VALUES = TL_GRID_BRICK * TL_GRID_BRICK * TL_GRID_BRICK };
+    size_t index_count = (size_t)bricks[4] * (size_t)bricks[5] * (size_t)bricks[6];
+    CHECK(values == TL_GRID_HEADER + index_count + count * BRICK_VALUES,
+          "%s: %zu brick values for %zu bricks", v->name, values, count);
+    size_t *named = calloc(count, sizeof *named);
+    for (size_t i = 0; i < index_count; i++) {
+        size_t number = (size_t)bricks[TL_GRID_HEADER + i];
+        CHECK(number < count, "%s: index %zu names brick %zu of %zu", v->name, i, number, count);
+        if (number < count)
+            named[number]++;
+    }
+    const float *brick = bricks + TL_GRID_HEADER + index_count;
+    for (size_t b = 0; b < count; b++, brick += BRICK_VALUES) {
+        int any = 0;
+        for (int k = 0; k < BRICK_VALUES; k++)
+            any |= brick[k] != 0.0f;
+        CHECK(b == 0 ? !any : any && named[b] == 1, "%s: brick %zu (non-zero %d, named %zu)",
+              v->name, b, any, named[b]);
+    }
+    free(named);
+}
+
 static void check_volume(const struct cl_target *target, struct volume *v)
 {
-    size_t grid_values, brick_values;
+    size_t grid_values, brick_count;
     float *grid = device_grid_build(v, &grid_values);
     size_t padded = (size_t)(v->n[0] + 3) * (size_t)(v->n[1] + 3) * (size_t)(v->n[2] + 3);
     CHECK(grid_values == TL_GRID_HEADER + padded, "%s: %zu grid values", v->name, grid_values);
-    float *bricks = grid_bricks(grid, &brick_values);
-    CHECK(brick_values == grid_brick_values(grid), "%s: %zu brick values, counted %zu", v->name,
-          brick_values, grid_brick_values(grid));
+    size_t brick_values = grid_brick_values(grid, &brick_count);
+    float *bricks = grid_bricks(grid, brick_values);
+    check_brick_count(v, bricks, brick_values, brick_count);
     double *points = malloc(3 * POINTS * sizeof *points), *values = malloc(POINTS * sizeof *values);
     random_points(v, points);
     check_layout(target, v, "dense", grid, grid_values, points, values);

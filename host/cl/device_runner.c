@@ -106,17 +106,21 @@ static tl_u64 loop_budget(tl_u32 cap, int knot_count)
     return cap / 2u / per_round;
 }
 
-/* The largest buffer the device allocates; TRACKLAB_TEST_MAX_ALLOC (bytes, where set and not
- * empty), a test hook, stands in for it so that a test can brick or refuse a small grid. */
+/* A test hook's number where the variable is set and not empty, else fallback. */
+static unsigned long long test_limit(const char *variable, unsigned long long fallback)
+{
+    const char *hook = getenv(variable);
+    return hook && *hook ? strtoull(hook, NULL, 10) : fallback;
+}
+
+/* The largest buffer the device allocates; TRACKLAB_TEST_MAX_ALLOC (bytes), a test hook,
+ * stands in for it so that a test can brick or refuse a small grid. */
 static cl_ulong largest_allocation(const struct cl_target *target)
 {
-    const char *hook = getenv("TRACKLAB_TEST_MAX_ALLOC");
-    if (hook && *hook)
-        return (cl_ulong)strtoull(hook, NULL, 10);
     cl_ulong largest = 0;
     CL_CHECK(clGetDeviceInfo(target->device, CL_DEVICE_MAX_MEM_ALLOC_SIZE, sizeof largest, &largest,
                              NULL));
-    return largest;
+    return (cl_ulong)test_limit("TRACKLAB_TEST_MAX_ALLOC", largest);
 }
 
 int device_runner_check_grid(const struct cl_target *target, const struct run_definition *run)
@@ -127,13 +131,21 @@ int device_runner_check_grid(const struct cl_target *target, const struct run_de
     cl_ulong largest = largest_allocation(target);
     if ((cl_ulong)dense <= largest)
         return 0;
-    size_t bricks = grid_brick_values(run->grid) * sizeof *run->grid;
+    size_t bricks = run->grid_brick_values * sizeof *run->grid;
     if ((cl_ulong)bricks > largest)
         tl_usage_error("--lookup grid: the volume's %.0fx%.0fx%.0f voxels need %zu bytes on the "
                        "device dense and %zu as 8^3 bricks, beyond the largest allocation of "
                        "device [%d] %s (%llu bytes): give --lookup table",
                        (double)run->grid[0], (double)run->grid[1], (double)run->grid[2], dense,
                        bricks, target->index, target->name, (unsigned long long)largest);
+    /* TRACKLAB_TEST_MAX_BRICKS, a test hook, lowers the index's limit. */
+    size_t most = (size_t)test_limit("TRACKLAB_TEST_MAX_BRICKS", GRID_MAX_BRICKS);
+    if (run->grid_brick_count > most)
+        tl_usage_error("--lookup grid: the volume's %.0fx%.0fx%.0f voxels fill %zu bricks of "
+                       "8^3, beyond the largest allocation of device [%d] %s dense, and more "
+                       "than the %zu the bricks' index numbers: give --lookup table",
+                       (double)run->grid[0], (double)run->grid[1], (double)run->grid[2],
+                       run->grid_brick_count, target->index, target->name, most);
     return 1;
 }
 
@@ -149,10 +161,9 @@ static cl_mem grid_buffer(const struct device_runner *r)
     if (!device_runner_check_grid(&r->target, run))
         return make_buffer(r->session.context, CL_MEM_READ_ONLY,
                            run->grid_values * sizeof *run->grid, run->grid);
-    size_t values;
-    float *bricks = grid_bricks(run->grid, &values);
-    cl_mem buffer =
-        make_buffer(r->session.context, CL_MEM_READ_ONLY, values * sizeof *bricks, bricks);
+    float *bricks = grid_bricks(run->grid, run->grid_brick_values);
+    cl_mem buffer = make_buffer(r->session.context, CL_MEM_READ_ONLY,
+                                run->grid_brick_values * sizeof *bricks, bricks);
     free(bricks);
     return buffer;
 }

@@ -57,26 +57,22 @@ static size_t fill_bricks(const float *dense, float *index, float *bricks)
     return count;
 }
 
-size_t grid_brick_values(const float *dense)
+size_t grid_brick_values(const float *dense, size_t *bricks)
 {
     size_t m[3], b[3];
     brick_shape(dense, m, b);
-    return TL_GRID_HEADER + b[0] * b[1] * b[2] + fill_bricks(dense, NULL, NULL) * BRICK_VALUES;
+    *bricks = fill_bricks(dense, NULL, NULL);
+    return TL_GRID_HEADER + b[0] * b[1] * b[2] + *bricks * BRICK_VALUES;
 }
 
-float *grid_bricks(const float *dense, size_t *values)
+float *grid_bricks(const float *dense, size_t values)
 {
     size_t m[3], b[3];
     brick_shape(dense, m, b);
     size_t index_count = b[0] * b[1] * b[2];
-    *values = grid_brick_values(dense);
-    if ((*values - TL_GRID_HEADER - index_count) / BRICK_VALUES > ((size_t)1 << 24))
-        tl_runtime_error("%zu bricks are more than the index's floats number exactly (2^24): "
-                         "give --lookup table",
-                         (*values - TL_GRID_HEADER - index_count) / BRICK_VALUES);
-    float *grid = calloc(*values, sizeof *grid);
+    float *grid = calloc(values, sizeof *grid);
     if (!grid)
-        tl_runtime_error("out of memory for %zu values of bricks", *values);
+        tl_runtime_error("out of memory for %zu values of bricks", values);
     for (int a = 0; a < 3; a++) {
         grid[a] = dense[a];
         grid[4 + a] = (float)b[a];

@@ -2,6 +2,7 @@
 
 #include "cli/values.h"
 #include "cli/volume_request.h"
+#include "cl/grid_bricks.h"
 #include "core/fail.h"
 #include "io/output_files.h"
 #include "io/partial.h"
@@ -397,6 +398,7 @@ static void set_lookup(struct run_request *r, const struct parsed_args *args)
                            option_name(unrecorded[i]));
     r->grid = volume_request_grid(args, &r->run.grid_values);
     r->run.grid = r->grid;
+    r->run.grid_brick_values = grid_brick_values(r->grid, &r->run.grid_brick_count);
 }
 
 static void build_run(struct run_request *r, const struct parsed_args *args)

@@ -48,6 +48,8 @@ struct run_definition {
      * the knots either way. */
     const float *grid;
     size_t grid_values;
+    /* Its bricked layout (host/cl/grid_bricks.h), counted once: floats and bricks. */
+    size_t grid_brick_values, grid_brick_count;
     char image_choice[96];       /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
     double target_transmittance; /* 0 where the profile's own values are kept */
     unsigned sampling;
