@@ -20,12 +20,13 @@
 #define TL_PROFILE_KIND_COUNT 11u
 
 /* The voxel grid of grid lookups, one float buffer: TL_GRID_HEADER values [n0, n1, n2,
- * layout, b0, b1, b2, 0] (whole numbers, exact in float): the box's voxel counts, the
- * layout, and for bricks their counts per axis. The box sits inside a border of zeros (the
- * volume's background) one voxel wide below each axis and two above, so that every cell of
- * the support reads its eight corners without a bounds check: voxel (i, j, k) of the box is
- * voxel q = (i + 1, j + 1, k + 1) of the bordered box of n + 3 per axis. Layouts:
- *   TL_GRID_DENSE   the bordered box dense, x fastest: q at [TL_GRID_HEADER + (q2 (n1 + 3)
+ * layout, b0, b1, b2, filter] (whole numbers, exact in float): the box's voxel counts, the
+ * layout, for bricks their counts per axis, and the filter (TL_GRID_TRILINEAR, or
+ * TL_GRID_NEAREST: the voxel at floor(p + 1/2) per axis). The box sits inside a border of zeros
+ * (the volume's background) one voxel wide below each axis and two above, so that every cell of the
+ * support reads its eight corners without a bounds check: voxel (i, j, k) of the box is voxel q =
+ * (i + 1, j + 1, k + 1) of the bordered box of n + 3 per axis. Layouts: TL_GRID_DENSE   the
+ * bordered box dense, x fastest: q at [TL_GRID_HEADER + (q2 (n1 + 3)
  *                   + q1) (n0 + 3) + q0];
  *   TL_GRID_BRICKS  8^3 bricks over the bordered box, b = ceil((n + 3) / 8) per axis: a
  *                   dense index of b0 b1 b2 brick numbers (x fastest, exact in float up to
@@ -36,6 +37,8 @@
 #define TL_GRID_DENSE 0u
 #define TL_GRID_BRICKS 1u
 #define TL_GRID_BRICK 8
+#define TL_GRID_TRILINEAR 0u
+#define TL_GRID_NEAREST 1u
 
 /* mu(z) = scale * g(z); for a table, g interpolates the knots. The device reads scale and
  * the knots from one buffer: [scale, z_0 .. z_n-1, g_0 .. g_n-1], one such run of values per
@@ -208,13 +211,38 @@ TL_FUNC tl_real tl_grid_trilinear(TL_GLOBAL const float *grid, const tl_real p[3
     return value;
 }
 
-/* g at z of a grid lookup's line: the trilinear value at origin + z direction. */
+/* The nearest voxel to box coordinates p, floor(p + 1/2) per axis, as volume_mu_index
+ * takes it on the host; p is clamped into the support as for trilinear lookups, so the
+ * voxel lies in the box or its border of zeros. */
+TL_FUNC tl_real tl_grid_nearest(TL_GLOBAL const float *grid, const tl_real p[3])
+{
+    int n[3] = {(int)grid[0], (int)grid[1], (int)grid[2]}, q[3];
+    for (int a = 0; a < 3; a++)
+        q[a] = (int)floor(TL_FMAX(TL_FMIN(p[a], (tl_real)n[a]), (tl_real)-1) + (tl_real)0.5) + 1;
+    if ((tl_u32)grid[3] == TL_GRID_DENSE)
+        return (
+            tl_real)grid[TL_GRID_HEADER +
+                         ((size_t)q[2] * ((size_t)n[1] + 3u) + (size_t)q[1]) * ((size_t)n[0] + 3u) +
+                         (size_t)q[0]];
+    TL_GLOBAL const float *bricks =
+        grid + TL_GRID_HEADER + (size_t)grid[4] * (size_t)grid[5] * (size_t)grid[6];
+    return (tl_real)*tl_grid_brick_voxel(grid, bricks, q);
+}
+
+/* The grid's value at box coordinates p by its filter (the header's last value). */
+TL_FUNC tl_real tl_grid_value(TL_GLOBAL const float *grid, const tl_real p[3])
+{
+    return (tl_u32)grid[7] == TL_GRID_NEAREST ? tl_grid_nearest(grid, p)
+                                              : tl_grid_trilinear(grid, p);
+}
+
+/* g at z of a grid lookup's line: the grid's value at origin + z direction. */
 TL_FUNC tl_real tl_grid_eval(const tl_profile *p, tl_real z)
 {
     tl_real point[3];
     for (int a = 0; a < 3; a++)
         point[a] = p->knot_z[a] + z * p->knot_g[a];
-    return tl_grid_trilinear(p->grid, point);
+    return tl_grid_value(p->grid, point);
 }
 
 /* mu at one point per lane: built-in shapes in vector arithmetic, tables and grids lane by

@@ -123,14 +123,14 @@ __kernel void tl_philox_check(__global tl_u32 *out, tl_u32 k0, tl_u32 k1)
             out[4 * (i * TL_LANES + l) + j] = w[j][l];
 }
 
-/* The grid lookup for a test: out[i] is the trilinear value of the grid at box coordinates
+/* The grid lookup for a test: out[i] is the value of the grid (by its filter) at box coordinates
  * points[3i .. 3i + 2]. */
 __kernel void tl_grid_check(__global const float *grid, __global const tl_real *points,
                             __global tl_real *out)
 {
     size_t i = get_global_id(0);
     tl_real p[3] = {points[3 * i], points[3 * i + 1], points[3 * i + 2]};
-    out[i] = tl_grid_trilinear(grid, p);
+    out[i] = tl_grid_value(grid, p);
 }
 
 /* The chunk accumulator on given weights, for a test: lane l of the one work-item adds

@@ -133,7 +133,8 @@ def builtin_profile(name, transmittance):
 
 
 def read_knots(path):
-    """Knots (z, mu) of a profile file: header 'z,mu', z increasing from 0 to 1."""
+    """Knots (z, mu) of a profile file: header 'z,mu', z increasing from 0 to 1; a z given
+    twice is a jump (mu is the second value from there on), never at 0 or 1."""
     with open(path, encoding="utf-8") as f:
         header = f.readline().strip().replace(" ", "")
         if header != "z,mu":
@@ -143,8 +144,10 @@ def read_knots(path):
         z, mu = (np.array(col, dtype=float) for col in zip(*rows))
     except ValueError as e:  # wrong column count or a non-number
         raise ValueError(f"{path}: every line must be 'z,mu' with two numbers") from e
-    if len(z) < 2 or z[0] != 0.0 or z[-1] != 1.0 or np.any(np.diff(z) <= 0.0):
-        raise ValueError(f"{path}: z must increase strictly from 0 to 1")
+    step = np.diff(z)
+    if (len(z) < 2 or z[0] != 0.0 or z[-1] != 1.0 or np.any(step < 0.0) or step[0] == 0.0
+            or step[-1] == 0.0 or np.any((step[1:] == 0.0) & (step[:-1] == 0.0))):
+        raise ValueError(f"{path}: z must increase from 0 to 1, a z at most twice inside")
     if not np.all(np.isfinite(mu)) or np.any(mu < 0.0):
         raise ValueError(f"{path}: mu must be finite and non-negative")
     return z, mu

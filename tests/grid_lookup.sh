@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Grid lookups (--lookup grid: the kernels look mu up trilinear in the voxel grid along each
-# ray's line, not in its knots): the lookups themselves on a NanoVDB file against the host's
+# Grid lookups (--lookup grid: the kernels look mu up in the voxel grid along each ray's
+# line, trilinear or the nearest voxel, not in its knots): the lookups themselves on a NanoVDB file against the host's
 # trilinear values (test_grid_device); image and --ray runs on every built-in, the .nvdb and
 # other views, their statistics against the closed forms (tests/check_plane.c), which are
 # the knots' and exact for these axis-aligned rays; their means against table lookups of
@@ -37,6 +37,11 @@ plane_checks view-y --volume cloud --view +y --size 6x6 --samples 20000 --estima
 plane_checks segments --volume cloud --density-scale 3 --size 4x4 --samples 50000 \
     --majorant-grid 16 --control mean
 plane_checks ray --volume cloud --ray 0.5,0.5 --size 4x4 --samples 20000
+# The nearest voxel, dense and in bricks (test_grid_device checks its lookups themselves).
+plane_checks nearest --volume cloud --filter nearest --density-scale 3 --size 8x8 \
+    --samples 20000 --majorant-grid 8 --control mean
+TRACKLAB_TEST_MAX_ALLOC=1000000 plane_checks nearest-bricks --volume cloud --filter nearest \
+    --density-scale 3 --size 8x8 --samples 20000
 plane_checks ray-transmittance --volume slab --ray 0.3,0.6 --transmittance 0.2 --size 4x4 \
     --samples 20000 --sampling poisson
 

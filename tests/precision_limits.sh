@@ -62,6 +62,11 @@ expect_status 2 "more than --max-lookups" -- render --profile const --mubar 1e9:
     --size 1x1 --samples 2 --max-lookups 1e8 --csv out.csv
 expect_status 2 "leaves the range of double" -- render --profile bump --mubar 0:1e-300 \
     --size 64x64 --samples 4096 --csv out.csv
+# A table's jumps (two knots at one z) count half a float step in z each: two of 1000 here.
+printf 'z,mu\n0,0\n0.5,0\n0.5,1000\n0.52,1000\n0.52,0\n1,0\n' >"$WORK/jumps.csv"
+expect_status 2 "features too narrow for the z resolution of float (a bias of up to 5.96e-05" \
+    -- render --estimator delta --profile "$WORK/jumps.csv" --transmittance none --size 2x1 \
+    --samples 1024 --precision float --csv out.csv
 printf 'z,mu\n0,1e6\n1,1e6\n' >"$WORK/million.csv"
 expect_status 2 "is below the double range" -- render --profile "$WORK/million.csv" \
     --transmittance none --csv out.csv

@@ -25,7 +25,9 @@ expect_status 2 "nul.csv: contains a NUL byte, so it is not a text file" -- $(re
 # Bytes that are not printable are quoted, never echoed raw (no terminal escapes get out).
 expect_status 2 "binary.csv:1: the first line must be the header 'z,mu', got '\\x1b[31mred\\xff'" -- $(render "$(case_file binary.csv '\033[31mred\377\n0,1\n')")
 expect_status 2 "order.csv:4: z = 0.4 does not increase" -- $(render "$(case_file order.csv 'z,mu\n0,1\n0.5,1\n0.4,1\n1,1\n')")
-expect_status 2 "repeat.csv:3: z = 0 does not increase" -- $(render "$(case_file repeat.csv 'z,mu\n0,1\n0,2\n1,1\n')")
+expect_status 2 "repeat.csv: a jump (two knots at one z) at z = 0: jumps must lie inside (0, 1)" -- $(render "$(case_file repeat.csv 'z,mu\n0,1\n0,2\n1,1\n')")
+expect_status 2 "end.csv: a jump (two knots at one z) at z = 1" -- $(render "$(case_file end.csv 'z,mu\n0,1\n1,1\n1,2\n')")
+expect_status 2 "thrice.csv:5: z = 0.5 comes a third time (a jump is two knots at one z)" -- $(render "$(case_file thrice.csv 'z,mu\n0,1\n0.5,1\n0.5,2\n0.5,3\n1,1\n')")
 expect_status 2 "range.csv:3: z = 1.5 lies outside [0, 1]" -- $(render "$(case_file range.csv 'z,mu\n0,1\n1.5,1\n')")
 expect_status 2 "start.csv: knots must run from z = 0 to z = 1, found 0.1 to 1" -- $(render "$(case_file start.csv 'z,mu\n0.1,1\n1,1\n')")
 expect_status 2 "end.csv: knots must run from z = 0 to z = 1, found 0 to 0.9" -- $(render "$(case_file end.csv 'z,mu\n0,1\n0.9,1\n')")

@@ -1,10 +1,11 @@
-/* Grid lookups (kernels/tl_profile.h, tl_grid_trilinear) in both layouts, dense and 8^3
- * bricks, against the host's trilinear interpolation of the same voxels (volume_mu_index, in
- * double): on the device, in float and (where it has fp64) double kernels, and in the host's
- * C build of the kernels' code, at
- * random points in and around every built-in volume and every volume named on the command
- * line (a .nvdb, by tests/grid_lookup.sh). The points are of the kernel's precision, so both
- * sides interpolate at the same point: the only difference is rounding, bounded below.
+/* Grid lookups (kernels/tl_profile.h, tl_grid_value) in both layouts, dense and 8^3 bricks,
+ * and both filters, trilinear and nearest, against the host's lookup of the same voxels
+ * (volume_mu_index, in double): on the device, in float and (where it has fp64) double
+ * kernels, and in the host's C build of the kernels' code, at random points in and around
+ * every built-in volume and every volume named on the command line (a .nvdb, by
+ * tests/grid_lookup.sh). The points are of the kernel's precision, so both sides look up
+ * the same point: the only difference is rounding, bounded below (none for the nearest
+ * voxel, which is read, not computed).
  *   test_grid_device [FILE[:GRID] ...] */
 #include "check.h"
 #include "device_test.h"
@@ -35,14 +36,15 @@ static double uniform(void)
 }
 
 /* Box coordinates over the support [-1, n] widened by half a voxel each side (points outside
- * must give 0); one in eight on a voxel centre, where interpolation is the voxel itself.
- * Each is a float, so that float and double kernels and the host see the same point. */
+ * must give 0); one in eight on a voxel centre, where interpolation is the voxel itself, and
+ * one in eight on a voxel's face, where the nearest voxel is the one above. Each is a
+ * float, so that float and double kernels and the host see the same point. */
 static void random_points(const struct volume *v, double *points)
 {
     for (int i = 0; i < POINTS; i++)
         for (int a = 0; a < 3; a++) {
             double x = -1.5 + uniform() * (v->n[a] + 2.0);
-            points[3 * i + a] = (float)(i % 8 == 0 ? floor(x) : x);
+            points[3 * i + a] = (float)(i % 8 == 0 ? floor(x) : i % 8 == 4 ? floor(x) + 0.5 : x);
         }
 }
 
@@ -61,7 +63,7 @@ static double reference(const struct volume *v, const double p[3], double unit, 
         double value = fabs(volume_voxel(v, c[0], c[1], c[2]));
         largest = value > largest ? value : largest;
     }
-    *bound = 12.0 * unit * largest;
+    *bound = v->filter == VOLUME_NEAREST ? 0.0 : 12.0 * unit * largest;
     return volume_mu_index(v, index) / v->density_scale;
 }
 
@@ -137,7 +139,7 @@ static void host_values(const float *grid, const double *points, double *out)
     for (int i = 0; i < POINTS; i++) {
         tl_real p[3] = {(tl_real)points[3 * i], (tl_real)points[3 * i + 1],
                         (tl_real)points[3 * i + 2]};
-        out[i] = (double)tl_grid_trilinear(grid, p);
+        out[i] = (double)tl_grid_value(grid, p);
     }
 }
 
@@ -213,6 +215,9 @@ int main(int argc, char **argv)
     for (int i = 0; i < builtin_volume_count(); i++) {
         struct volume v;
         builtin_volume_make(&v, i);
+        check_volume(&target, &v);
+        v.filter = VOLUME_NEAREST;
+        snprintf(v.name + strlen(v.name), sizeof v.name - strlen(v.name), " (nearest)");
         check_volume(&target, &v);
         volume_free(&v);
     }

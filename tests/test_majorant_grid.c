@@ -1,7 +1,7 @@
-/* Majorant grids and their DDA: at millions of random points along random rays no mu lies
- * above its segment's majorant or below its minorant; the segments tile the ray's part in
- * the support in order; each cell's mean is the exact mean of mu over the cell; bad grid
- * sizes are refused. */
+/* Majorant grids and their DDA, for both filters (trilinear and the nearest voxel): at
+ * millions of random points along random rays no mu lies above its segment's majorant or
+ * below its minorant; the segments tile the ray's part in the support in order; each cell's
+ * mean is the exact mean of mu over the cell; bad grid sizes are refused. */
 #include "check.h"
 #include "volume_test_support.h"
 
@@ -12,7 +12,9 @@
 
 #include <math.h>
 #include <setjmp.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define RAYS 1000
 #define POINTS_PER_SEGMENT 16
@@ -67,7 +69,8 @@ static void check_rays(const struct volume *v, const struct majorant_grid *grid)
 }
 
 /* The mean of mu over cell (x, y, z) by tensor Gauss-Legendre, 2 points between the
- * voxel-centre planes in each axis (exact: trilinear is linear per axis between them). */
+ * voxel-centre planes in each axis (exact: trilinear is linear per axis between them), or
+ * between the voxels' faces for the nearest voxel (constant between them). */
 static double cell_mean_by_quadrature(const struct volume *v, const struct majorant_grid *g,
                                       const int c[3])
 {
@@ -77,8 +80,9 @@ static double cell_mean_by_quadrature(const struct volume *v, const struct major
         double width = (g->hi[a] - g->lo[a]) / g->n;
         double lo = g->lo[a] + width * c[a], hi = c[a] + 1 == g->n ? g->hi[a] : lo + width;
         count[a] = 0;
+        double offset = v->filter == VOLUME_NEAREST ? 0.5 : 0.0;
         knots[a][count[a]++] = lo;
-        for (double plane = floor(lo) + 1; plane < hi; plane++)
+        for (double plane = floor(lo + offset) + 1 - offset; plane < hi; plane++)
             knots[a][count[a]++] = plane;
         knots[a][count[a]++] = hi;
     }
@@ -132,7 +136,7 @@ static int build_status(const struct volume *v, int cells)
     return status;
 }
 
-static void check_volume(const struct volume *v)
+static void check_filter(const struct volume *v)
 {
     int finest = majorant_grid_finest(v);
     CHECK(build_status(v, 0) == TL_EXIT_USAGE, "%s: 0 cells not refused", v->name);
@@ -151,6 +155,16 @@ static void check_volume(const struct volume *v)
         check_means(v, &grid);
         majorant_grid_free(&grid);
     }
+}
+
+static void check_volume(const struct volume *v)
+{
+    check_filter(v);
+    struct volume nearest = *v;
+    nearest.filter = VOLUME_NEAREST;
+    snprintf(nearest.name + strlen(nearest.name), sizeof nearest.name - strlen(nearest.name),
+             " (nearest)");
+    check_filter(&nearest);
 }
 
 int main(void)

@@ -37,10 +37,12 @@ class Checks:
         return 1 if self.failures else 0
 
 
-def ray_knots(grid, axis, sign, u, v, scale):
+def ray_knots(grid, axis, sign, u, v, scale, nearest=False):
     """z and mu of the ray: the view's image across the active box widened by one voxel
     centre on each side (the trilinear support), 0,0 at the top left; the image's axes the
-    other two in cyclic order (for z: x, y; for x: y, z; for y: z, x)."""
+    other two in cyclic order (for z: x, y; for x: y, z; for y: z, x). Trilinear: mu is
+    linear between the voxel centres, the knots; nearest: the voxel whose cube holds the
+    point, a step function, two knots at each face where the value changes."""
     import numpy as np
 
     lo, hi = (np.array(b) for b in grid.evalActiveVoxelBoundingBox())
@@ -61,6 +63,9 @@ def ray_knots(grid, axis, sign, u, v, scale):
     along = np.arange(count) if forward else np.arange(count)[::-1]
     mu = np.zeros(count)
     f = point - lo
+    length = w_hi[axis] - w_lo[axis]
+    if nearest:
+        return step_knots(dense, f, axis, first, second, along, length * scale)
     base = np.floor(f).astype(int)
     frac = f - base
     for dj in (0, 1):
@@ -72,9 +77,28 @@ def ray_knots(grid, axis, sign, u, v, scale):
             if 0 <= idx[first] < dense.shape[first] and 0 <= idx[second] < dense.shape[second]:
                 line = dense[tuple(idx[k] if k != axis else slice(None) for k in range(3))]
                 mu += weight * line[along]
-    length = w_hi[axis] - w_lo[axis]
     z = np.arange(count) / (count - 1)
     return z, length * scale * mu
+
+
+def step_knots(dense, f, axis, first, second, along, unit):
+    """The nearest voxels along the ray at box coordinates f across it: voxel j of the line
+    (0 .. count - 1, in the ray's order) holds z in [(j - 1/2), (j + 1/2)] / (count - 1)."""
+    import numpy as np
+
+    count = len(along)
+    values = np.zeros(count)
+    idx = [None] * 3
+    idx[first], idx[second] = (int(np.floor(f[k] + 0.5)) for k in (first, second))
+    if 0 <= idx[first] < dense.shape[first] and 0 <= idx[second] < dense.shape[second]:
+        values = unit * dense[tuple(idx[k] if k != axis else slice(None) for k in range(3))][along]
+    z, mu = [0.0], [values[0]]
+    for j in range(1, count):
+        if values[j] != values[j - 1]:
+            face = (j - 0.5) / (count - 1)
+            z += [face, face]
+            mu += [values[j - 1], values[j]]
+    return np.array(z + [1.0]), np.array(mu + [values[-1]])
 
 
 def read_csv_knots(text):

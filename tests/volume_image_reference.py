@@ -1,6 +1,7 @@
 """An image run (render --volume without --ray: one ray per pixel) against an independent
 reference: the built-ins written as .vdb by `tracklab volumes make` and one converted to
-NanoVDB, read back with Debian's pyopenvdb; every pixel's ray computed here from the voxels,
+NanoVDB, read back with Debian's pyopenvdb; every pixel's ray computed here from the voxels
+(trilinear, and for the cloud the nearest-voxel filter too),
 its exact transmittance against the T column, and the closed forms of scripts/reference.py
 (numpy, no code shared with the program) at the run's fixed parameters against the reference
 columns, to 1e-9; on majorant grids, each ray's segments found here from the voxels and the
@@ -94,12 +95,13 @@ def reference_row(estimator, z, mu, params, work):
     return {k: float(np.ravel(table[k])[0]) for k in COMPARED}
 
 
-def check_image(path, label, grid, view, scale, estimator, work):
+def check_image(path, label, grid, view, scale, estimator, work, nearest=False):
     axis, sign = "xyz".index(view[1]), 1 if view[0] == "+" else -1
     out = os.path.join(work, "image.csv")
     got = run(TRACKLAB, "render", "-q", "--estimator", estimator, "--volume", path, "--view",
               view, "--density-scale", repr(scale), "--size", f"{SIZE}x{SIZE}", "--samples",
-              str(SAMPLES), "--seed", "5", "--csv", out)
+              str(SAMPLES), "--seed", "5", "--csv", out,
+              *(["--filter", "nearest"] if nearest else []))
     check(got.returncode == 0, f"{label} {estimator}: exit {got.returncode}, {got.stderr}")
     if got.returncode != 0:
         return
@@ -125,7 +127,7 @@ def check_image(path, label, grid, view, scale, estimator, work):
         u, v = (ix + 0.5) / SIZE, (iy + 0.5) / SIZE
         check(float(row["u"]) == u and float(row["v"]) == v,
               f"{label} pixel ({ix}, {iy}): u, v {row['u']}, {row['v']}, expected {u}, {v}")
-        z, mu = ray_knots(grid, axis, sign, u, v, scale)
+        z, mu = ray_knots(grid, axis, sign, u, v, scale, nearest)
         depth = float(np.sum(0.5 * (mu[1:] + mu[:-1]) * np.diff(z)))  # exact: mu is linear
         empty += depth == 0.0
         check(close(float(row["T"]), math.exp(-depth)),
@@ -402,6 +404,11 @@ with tempfile.TemporaryDirectory() as work:
         grid = vdb.read(volumes[1][1] if path == nano else path, "density")
         for estimator in estimators:
             check_image(path, f"{name} {view} x{scale}", grid, view, scale, estimator, work)
+    # The nearest-voxel filter: every ray a step function (pixel centres of a 5x5 image lie
+    # off the voxels' faces).
+    for estimator in ("rrt", "weighted-delta", "ray-marching"):
+        check_image(volumes[1][1], "cloud -x x2.0 nearest", vdb.read(volumes[1][1], "density"),
+                    "-x", 2.0, estimator, work, nearest=True)
     # Majorant grids: each ray's segments found here from the voxels (cells' bounds and
     # exact means, the cells the ray crosses) and the closed forms summed over them.
     cloud = vdb.read(volumes[1][1], "density")

@@ -18,6 +18,24 @@ if [ -s a.csv ] && [ "$(csv_rows a.csv | wc -l)" -eq 49 ] && cmp -s <(csv_rows a
 else
     fail "the exported ray renders other rows, or the profile is misnamed: $(csv_meta b.csv profile)"
 fi
+# The same for the nearest-voxel filter, whose ray is a step function: its knots come in
+# pairs at the voxels' faces (a jump), and the file holds them as they are.
+"$TRACKLAB" profile --volume cloud --density-scale 4 --view +x --ray 0.37,0.61 --filter nearest \
+    --out step.csv -q
+"$TRACKLAB" render -q --profile step.csv --transmittance none --size 8x6 --samples 2048 --csv c.csv
+"$TRACKLAB" render -q --volume cloud --density-scale 4 --view +x --ray 0.37,0.61 --filter nearest \
+    --size 8x6 --samples 2048 --csv d.csv
+if [ -s c.csv ] && cmp -s <(csv_rows c.csv) <(csv_rows d.csv) &&
+    [ "$(csv_meta d.csv profile)" = "cloud view +x ray 0.37,0.60999999999999999 density scale 4 filter nearest" ] &&
+    python3 -c 'import sys
+rows = [l.split(",") for l in open(sys.argv[1]) if l[0].isdigit()]
+z = [float(r[0]) for r in rows]
+jumps = sum(a == b for a, b in zip(z, z[1:]))
+assert jumps >= 10 and 2 * jumps + 2 == len(z), (jumps, len(z))' step.csv; then
+    pass
+else
+    fail "the nearest ray renders other rows, is misnamed or has no jumps: $(csv_meta d.csv profile)"
+fi
 # Its values are the volume's unless a transmittance is asked for.
 depth=$(sed -n 's/^# optical depth \([^,]*\),.*/\1/p' ray.csv)
 python3 -c 'import math, sys
@@ -31,7 +49,8 @@ assert abs(t - math.exp(-d)) <= 1e-12 and abs(w - 0.05) <= 1e-12, (t, d, w)' \
 # Every estimator on a cloud ray (smooth, T about 0.2) and a slab ray (a step and a sheet).
 for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
     size=$(plane_size "$estimator" 8 6)
-    for medium in "cloud --density-scale 4" "slab --view +z --ray 0.3,0.7"; do
+    for medium in "cloud --density-scale 4" "slab --view +z --ray 0.3,0.7" \
+        "cloud --density-scale 4 --filter nearest --ray 0.37,0.61"; do
         # shellcheck disable=SC2086 # the medium's words
         if "$TRACKLAB" render -q --estimator "$estimator" --volume $medium --size "$size" \
             --samples 20000 --seed 5 --csv plane.csv &&
@@ -51,6 +70,10 @@ expect_status 2 "--density-scale 0: extinction is S times the density" -- \
 expect_status 2 "--volume and --profile both name the medium" -- \
     render --volume cloud --profile bump --csv x.csv
 expect_status 2 "--ray is an option of a volume's medium: give --volume" -- render --ray 0.5,0.5 --csv x.csv
+expect_status 2 "--filter is an option of a volume's medium: give --volume" -- \
+    render --profile bump --filter nearest --csv x.csv
+expect_status 2 "--filter 'cubic' must be one of trilinear, nearest" -- \
+    render --volume cloud --ray 0.5,0.5 --filter cubic --csv x.csv
 expect_status 2 "meets no density: choose another --ray" -- \
     render --volume cloud --ray 0.01,0.01 --csv x.csv
 expect_status 2 "profile writes a ray of a volume: give --volume" -- profile --out x.csv

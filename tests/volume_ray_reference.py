@@ -1,7 +1,8 @@
 """A volume ray's medium against an independent reference: built-ins written as .vdb by
 `tracklab volumes make`, read back with Debian's pyopenvdb; the ray's knots computed here
-from the voxels (bilinear interpolation across the view, the voxel-centre planes along it)
-against `tracklab profile`, and the closed forms of scripts/reference.py (numpy, no code
+from the voxels (bilinear interpolation across the view, the voxel-centre planes along it;
+for the nearest-voxel filter the voxel across it and its faces along it) against `tracklab
+profile`, and the closed forms of scripts/reference.py (numpy, no code
 shared with the program) on those knots against the reference columns of `tracklab render
 --volume` (tests/check_plane.c, 1e-9) for every estimator it covers; a rotated grid refused.
 
@@ -36,9 +37,11 @@ PLANES = {
 }
 
 with tempfile.TemporaryDirectory() as work:
-    cases = [("cloud", 2, 1, 0.5, 0.5, 4.0), ("cloud", 0, -1, 0.35, 0.6, 3.0),
-             ("slab", 2, 1, 0.3, 0.7, 1.0), ("slab", 1, -1, 0.5, 0.45, 2.0)]
-    for case, (name, axis, sign, u, v, scale) in enumerate(cases):
+    # The last two with the nearest-voxel filter, their points off the voxels' faces.
+    cases = [("cloud", 2, 1, 0.5, 0.5, 4.0, False), ("cloud", 0, -1, 0.35, 0.6, 3.0, False),
+             ("slab", 2, 1, 0.3, 0.7, 1.0, False), ("slab", 1, -1, 0.5, 0.45, 2.0, False),
+             ("cloud", 2, 1, 0.37, 0.61, 4.0, True), ("slab", 1, -1, 0.3, 0.42, 2.0, True)]
+    for case, (name, axis, sign, u, v, scale, nearest) in enumerate(cases):
         path = os.path.join(work, name + ".vdb")
         if not os.path.exists(path):
             made = run(TRACKLAB, "volumes", "make", name, "--out", path)
@@ -46,14 +49,15 @@ with tempfile.TemporaryDirectory() as work:
         grid = vdb.read(path, "density")
         view = ("+" if sign > 0 else "-") + "xyz"[axis]
         medium = ["--volume", path, "--view", view, "--ray", f"{u},{v}", "--density-scale",
-                  str(scale)]
-        z, mu = ray_knots(grid, axis, sign, u, v, scale)
+                  str(scale)] + (["--filter", "nearest"] if nearest else [])
+        z, mu = ray_knots(grid, axis, sign, u, v, scale, nearest)
         exported = run(TRACKLAB, "profile", *medium)
         check(exported.returncode == 0, f"profile {medium}: {exported.stderr}")
         theirs = read_csv_knots(exported.stdout)
         same_z = theirs.shape == (2, len(z)) and np.max(np.abs(theirs[0] - z)) <= 1e-15
         check(same_z and np.max(np.abs(theirs[1] - mu)) <= 1e-12 * np.max(mu),
-              f"{name} {view} {u},{v}: knots differ from the voxels' "
+              f"{name} {view} {u},{v}{' nearest' if nearest else ''}: knots differ from the "
+              f"voxels' "
               f"({theirs.shape}, largest difference "
               f"{np.max(np.abs(theirs[1] - mu)) if same_z else 'n/a'})")
         knots = os.path.join(work, "knots.csv")

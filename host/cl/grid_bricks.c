@@ -78,6 +78,7 @@ float *grid_bricks(const float *dense, size_t values)
         grid[4 + a] = (float)b[a];
     }
     grid[3] = (float)TL_GRID_BRICKS;
+    grid[7] = dense[7]; /* the filter */
     fill_bricks(dense, grid + TL_GRID_HEADER, grid + TL_GRID_HEADER + index_count);
     return grid;
 }

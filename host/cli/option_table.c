@@ -232,6 +232,11 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "views' axis-aligned rays) or trilinear in the voxel grid itself, as renderers do;\n"
      "the closed forms use the knots either way",
      ON(CMD_RENDER) | ON(CMD_BENCH), NULL},
+    {OPT_FILTER, "--filter", 0, "trilinear|nearest",
+     "how a point's density comes from the voxels: trilinear interpolation (default, as\n"
+     "renderers do) or the nearest voxel (constant in each voxel's cube, jumping at its\n"
+     "faces); rays, closed forms, majorant grids and grid lookups all follow it",
+     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_ADVISE) | ON(CMD_SWEEP), NULL},
     {OPT_CEILING, "--ceiling", 0, NULL,
      "time only the ceiling kernel (a lookup's irreducible work, every lane busy) and\n"
      "print its lookups/s; every bench prints it beside the estimator's kernel",

@@ -80,6 +80,7 @@ enum option_id {
     OPT_MAJORANT_SCALE,
     OPT_CONTROL,
     OPT_LOOKUP,
+    OPT_FILTER,
     OPT_FIXED_COUNT,
     /* then one per estimator parameter name, in registry order of first use */
 };

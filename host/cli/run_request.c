@@ -345,6 +345,8 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
     source->majorant_grid = m->majorant_cells;
     source->majorant_scale = m->majorant_scale;
     snprintf(source->control, sizeof source->control, "%s", m->control_kind);
+    snprintf(source->filter, sizeof source->filter, "%s",
+             FILTER_NAMES[volume_request_filter(args)]);
     source->empty_rays = m->empty;
     source->digest = run_image_digest(m->rays, m->count);
     run_image_choice(run);
@@ -469,10 +471,10 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
 void run_request_resume(struct run_request *r, const struct parsed_args *args, const char *path)
 {
     static const int run_options[] = {
-        OPT_ESTIMATOR,     OPT_TRANSMITTANCE,  OPT_SIZE,      OPT_SEED,
-        OPT_STREAM,        OPT_SAMPLING,       OPT_PRECISION, OPT_TILE,
-        OPT_SAMPLE_RANGE,  OPT_VIEW,           OPT_RAY,       OPT_DENSITY_SCALE,
-        OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL,   OPT_LOOKUP};
+        OPT_ESTIMATOR, OPT_TRANSMITTANCE, OPT_SIZE,          OPT_SEED,           OPT_STREAM,
+        OPT_SAMPLING,  OPT_PRECISION,     OPT_TILE,          OPT_SAMPLE_RANGE,   OPT_VIEW,
+        OPT_RAY,       OPT_DENSITY_SCALE, OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL,
+        OPT_LOOKUP,    OPT_FILTER};
     const struct option_spec *table;
     int count = option_table(&table);
     for (int i = 0; i < count; i++) {

@@ -18,7 +18,7 @@ int volume_requested(const struct parsed_args *args)
 {
     static const int needs_volume[] = {
         OPT_VIEW,           OPT_RAY,     OPT_DENSITY_SCALE, OPT_MAJORANT_GRID,
-        OPT_MAJORANT_SCALE, OPT_CONTROL, OPT_LOOKUP};
+        OPT_MAJORANT_SCALE, OPT_CONTROL, OPT_LOOKUP,        OPT_FILTER};
     if (args->value[OPT_VOLUME]) {
         if (args->value[OPT_PROFILE])
             tl_usage_error("--volume and --profile both name the medium: give one of them");
@@ -96,6 +96,7 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
     if (volume_spec_is_file(spec))
         output_plan_input("--volume", spec);
     volume->density_scale = scale;
+    volume->filter = (enum volume_filter)volume_request_filter(args);
     volume_view_init(view, volume, "--view", view_text);
 }
 
@@ -123,14 +124,22 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
 {
     double *z, *mu;
     int knots = volume_view_profile(volume, view, u, w, "--view", &z, &mu);
-    char name[256];
-    snprintf(name, sizeof name, "%s view %s ray %.17g,%.17g density scale %.17g",
-             args->value[OPT_VOLUME], args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", u, w,
-             volume->density_scale);
+    char name[400];
+    run_ray_name(name, sizeof name, args->value[OPT_VOLUME],
+                 args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", u, w, volume->density_scale,
+                 FILTER_NAMES[volume->filter]);
     profile_from_knots(profile, name, z, mu, knots);
     profile->line = ray_line(volume, view, u, w);
     free(z);
     free(mu);
+}
+
+const char *const FILTER_NAMES[] = {"trilinear", "nearest", NULL};
+
+int volume_request_filter(const struct parsed_args *args)
+{
+    return args->value[OPT_FILTER] ? parse_choice("--filter", args->value[OPT_FILTER], FILTER_NAMES)
+                                   : VOLUME_TRILINEAR;
 }
 
 enum control_kind parse_control_kind(const char *text)

@@ -27,6 +27,11 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
  * gets their count. The rays' profiles hold their lines through it (profile.line). */
 float *volume_request_grid(const struct parsed_args *args, size_t *values);
 
+/* --filter's words, in the order of volume/volume.h's enum volume_filter, and the option's
+ * choice (default trilinear); another word is a usage error. */
+extern const char *const FILTER_NAMES[];
+int volume_request_filter(const struct parsed_args *args);
+
 /* --ray's point (u, v) (default 0.5,0.5). */
 void volume_request_ray_point(const struct parsed_args *args, double point[2]);
 

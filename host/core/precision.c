@@ -42,7 +42,8 @@ static double rounded_table_depth(const struct profile *p, int use_double)
 
 /* The bias of int mu from sampling mu on a grid of spacing h = u in z: for mu piecewise
  * linear through points (z_i, mu_i), h/2 |mu(1) - mu(0)| + h^2/8 sum |slope changes|
- * (midpoint-rule errors at the kinks). A feature narrower than h has slopes of height / width
+ * (midpoint-rule errors at the kinks), and h/2 |J| for each jump J of a table (two knots at
+ * one z), which moves by up to h/2. A feature narrower than h has slopes of height / width
  * on both sides, which this counts in full. Built-ins are taken through the grid's nodes. */
 static double resolution_bias(const struct profile *p, double h)
 {
@@ -53,15 +54,19 @@ static double resolution_bias(const struct profile *p, double h)
         g = p->grid.g;
         n = p->grid.node_count;
     }
-    double kinks = 0.0, last_slope = 0.0;
-    for (int i = 0; i + 1 < n; i++) {
+    double kinks = 0.0, jumps = 0.0, last_slope = 0.0;
+    for (int i = 0, sloped = 0; i + 1 < n; i++) {
+        if (z[i + 1] == z[i]) { /* a jump: the slopes on either side meet across it */
+            jumps += fabs(g[i + 1] - g[i]);
+            continue;
+        }
         double slope = (g[i + 1] - g[i]) / (z[i + 1] - z[i]);
-        if (i > 0)
+        if (sloped++)
             kinks += fabs(slope - last_slope);
         last_slope = slope;
     }
-    return p->scale *
-           (0.5 * h * fabs(profile_shape(p, 1.0) - profile_shape(p, 0.0)) + 0.125 * h * h * kinks);
+    return p->scale * (0.5 * h * (fabs(profile_shape(p, 1.0) - profile_shape(p, 0.0)) + jumps) +
+                       0.125 * h * h * kinks);
 }
 
 const char *precision_profile_limit(const struct profile *p, int use_double)
@@ -90,7 +95,7 @@ const char *precision_profile_limit(const struct profile *p, int use_double)
             return snprintf(message, size, "knot %d (z %g, mu %g) leaves the range of %s", i + 1, z,
                             p->knot_g[i], l->name),
                    message;
-        if (!use_double && i + 1 < p->knot_count && (float)z >= (float)next)
+        if (!use_double && i + 1 < p->knot_count && z != next && (float)z >= (float)next)
             return snprintf(message, size,
                             "knots %d and %d (z %.9g and %.9g) round to the same float", i + 1,
                             i + 2, z, next),

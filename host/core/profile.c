@@ -192,6 +192,25 @@ static void add_knot(struct profile *p, int *capacity, double z, double g)
     p->knot_count++;
 }
 
+/* Why a knot at z cannot follow the table's knots so far, or NULL: z never decreases, and a
+ * z given twice is a jump (mu takes the second value from there on), once per z. */
+static const char *knot_order_problem(const double *knots, int n, double z)
+{
+    if (n == 0 || z > knots[n - 1])
+        return NULL;
+    if (z < knots[n - 1])
+        return "does not increase";
+    return n >= 2 && knots[n - 2] == z ? "comes a third time (a jump is two knots at one z)" : NULL;
+}
+
+int profile_knots_in_order(const double *z, int count)
+{
+    for (int i = 1; i < count; i++)
+        if (knot_order_problem(z, i, z[i]))
+            return 0;
+    return count >= 2 && z[0] == 0.0 && z[count - 1] == 1.0 && z[1] > 0.0 && z[count - 2] < 1.0;
+}
+
 static void parse_knot_line(struct profile *p, int *capacity, char *line, int line_number)
 {
     char where[300];
@@ -212,9 +231,10 @@ static void parse_knot_line(struct profile *p, int *capacity, char *line, int li
         tl_usage_error("%s: z = %s lies outside [0, 1]", where, text_quoted(z_text));
     if (mu < 0.0)
         tl_usage_error("%s: mu = %s must be >= 0", where, text_quoted(mu_text));
-    if (p->knot_count > 0 && !(z > p->knot_z[p->knot_count - 1]))
-        tl_usage_error("%s: z = %s does not increase (previous knot z = %.17g)", where,
-                       text_quoted(z_text), p->knot_z[p->knot_count - 1]);
+    const char *order = knot_order_problem(p->knot_z, p->knot_count, z);
+    if (order)
+        tl_usage_error("%s: z = %s %s (previous knot z = %.17g)", where, text_quoted(z_text), order,
+                       p->knot_z[p->knot_count - 1]);
     add_knot(p, capacity, z, mu);
 }
 
@@ -227,6 +247,9 @@ static void check_knot_span(const struct profile *p)
     if (p->knot_z[0] != 0.0 || p->knot_z[p->knot_count - 1] != 1.0)
         tl_usage_error("%s: knots must run from z = 0 to z = 1, found %s to %s", name,
                        text_number(p->knot_z[0]), text_number(p->knot_z[p->knot_count - 1]));
+    if (p->knot_z[1] == 0.0 || p->knot_z[p->knot_count - 2] == 1.0)
+        tl_usage_error("%s: a jump (two knots at one z) at z = %s: jumps must lie inside (0, 1)",
+                       name, p->knot_z[1] == 0.0 ? "0" : "1");
 }
 
 /* The whole file, NUL-terminated. Only regular files: a FIFO or a device could block or
@@ -377,7 +400,7 @@ void profile_from_knots(struct profile *p, const char *name, const double *z, co
     int capacity = 0;
     for (int i = 0; i < count; i++) {
         if (!(z[i] >= 0.0 && z[i] <= 1.0 && g[i] >= 0.0 && isfinite(g[i])) ||
-            (i > 0 && !(z[i] > z[i - 1])))
+            knot_order_problem(p->knot_z, p->knot_count, z[i]))
             tl_usage_error("%s: knot %d (z %g, mu %g) is not valid", text_quoted(name), i + 1, z[i],
                            g[i]);
         add_knot(p, &capacity, z[i], g[i]);

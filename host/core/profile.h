@@ -61,6 +61,10 @@ const char *profile_builtin_names(void);
  * scale 1. Bad names and malformed files are usage errors. */
 void profile_load(struct profile *profile, const char *spec);
 
+/* Whether a table's knots z are in order: from 0 to 1, never decreasing, a z at most twice
+ * (a jump: mu takes the second knot's value from there on), and no jump at 0 or 1. */
+int profile_knots_in_order(const double *z, int count);
+
 /* A table from knots already read (a partial result's copy), validated like a file's; name
  * is what the outputs call it. */
 void profile_from_knots(struct profile *profile, const char *name, const double *z, const double *g,

@@ -20,6 +20,8 @@ static struct gauss_rule rule(void)
 
 static void add_panels(double *edges, int *count, double a, double b)
 {
+    if (!(b > a))
+        return; /* a table's jump: two knots at one z */
     int pieces = (int)ceil((b - a) * PANELS_PER_UNIT);
     if (pieces < 1)
         pieces = 1;
@@ -62,6 +64,25 @@ static void fill_nodes(const struct profile *p, struct profile_grid *grid)
         fill_panel(p, grid, panel);
 }
 
+/* g just before z: at a table's jump (two knots at z) the first knot's value, elsewhere
+ * g(z) itself, which profile_shape gives from the right. */
+static double shape_before(const struct profile *p, double z, double g)
+{
+    if (p->kind != TL_PROFILE_TABLE)
+        return g;
+    int lo = 0, hi = p->knot_count - 1;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (p->knot_z[mid] < z)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    /* lo: the last knot below z; a jump at z has knots hi and hi + 1 there. */
+    return hi + 1 < p->knot_count && p->knot_z[hi] == z && p->knot_z[hi + 1] == z ? p->knot_g[hi]
+                                                                                  : g;
+}
+
 void profile_grid_build(struct profile *p)
 {
     struct profile_grid *grid = &p->grid;
@@ -80,16 +101,19 @@ void profile_grid_build(struct profile *p)
     grid->panel_count = count - 1;
     fill_nodes(p, grid);
     /* The closed forms look for break crossings panel by panel, once per configuration. */
-    grid->g_edge = malloc((size_t)(3 * count) * sizeof *grid->g_edge);
+    grid->g_edge = malloc((size_t)(4 * count) * sizeof *grid->g_edge);
     if (!grid->g_edge)
         tl_runtime_error("out of memory for the profile's quadrature");
-    grid->g_low = grid->g_edge + count;
+    grid->g_before = grid->g_edge + count;
+    grid->g_low = grid->g_before + count;
     grid->g_high = grid->g_low + count;
-    for (int i = 0; i < count; i++)
+    for (int i = 0; i < count; i++) {
         grid->g_edge[i] = profile_shape(p, grid->edges[i]);
+        grid->g_before[i] = shape_before(p, grid->edges[i], grid->g_edge[i]);
+    }
     for (int panel = 0; panel < grid->panel_count; panel++) {
-        double low = fmin(grid->g_edge[panel], grid->g_edge[panel + 1]);
-        double high = fmax(grid->g_edge[panel], grid->g_edge[panel + 1]);
+        double low = fmin(grid->g_edge[panel], grid->g_before[panel + 1]);
+        double high = fmax(grid->g_edge[panel], grid->g_before[panel + 1]);
         for (int i = 0; i < GRID_POINTS; i++) {
             low = fmin(low, grid->g[panel * GRID_POINTS + i]);
             high = fmax(high, grid->g[panel * GRID_POINTS + i]);
@@ -172,7 +196,7 @@ static int panel_crossings(const struct profile *p, int panel, const double *bre
     for (int i = 0; i < GRID_POINTS; i++)
         pos[i + 1] = grid->z[panel * GRID_POINTS + i];
     mu[0] = p->scale * grid->g_edge[panel];
-    mu[GRID_POINTS + 1] = p->scale * grid->g_edge[panel + 1];
+    mu[GRID_POINTS + 1] = p->scale * grid->g_before[panel + 1];
     for (int i = 0; i < GRID_POINTS; i++)
         mu[i + 1] = p->scale * grid->g[panel * GRID_POINTS + i];
     int count = 0;

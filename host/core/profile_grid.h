@@ -12,9 +12,10 @@ struct profile;
 struct profile_grid {
     int panel_count;
     double *edges; /* panel_count + 1 */
-    /* The profile's own grid only (NULL in split grids): g at each edge, and per panel the
-     * least and largest g among its edges and nodes. */
-    double *g_edge, *g_low, *g_high;
+    /* The profile's own grid only (NULL in split grids): g at each edge and just before it
+     * (they differ at a table's jump), and per panel the least and largest g among its
+     * edges and nodes. */
+    double *g_edge, *g_before, *g_low, *g_high;
     int node_count; /* panel_count * GRID_POINTS, panel by panel */
     double *z, *weight, *g;
     double *running_g, *running_g2; /* int_0^z g and int_0^z (g / shape_unit)^2 at every node */

@@ -46,12 +46,27 @@ uint64_t run_image_digest(const struct profile *rays, int count)
     return h;
 }
 
+/* Whether a filter's name is the default, which names and choices leave out. */
+static int default_filter(const char *filter)
+{
+    return !filter || !filter[0] || strcmp(filter, "trilinear") == 0;
+}
+
 void run_image_choice(struct run_definition *run)
 {
     const struct image_source *m = &run->image;
     snprintf(run->image_choice, sizeof run->image_choice,
-             "majorant grid %d, majorant scale %.17g, control %s", m->majorant_grid,
-             m->majorant_scale, m->control);
+             "majorant grid %d, majorant scale %.17g, control %s%s%s", m->majorant_grid,
+             m->majorant_scale, m->control, default_filter(m->filter) ? "" : ", filter ",
+             default_filter(m->filter) ? "" : m->filter);
+}
+
+void run_ray_name(char *out, size_t size, const char *volume, const char *view, double u, double v,
+                  double density_scale, const char *filter)
+{
+    snprintf(out, size, "%s view %s ray %.17g,%.17g density scale %.17g%s%s", volume, view, u, v,
+             density_scale, default_filter(filter) ? "" : " filter ",
+             default_filter(filter) ? "" : filter);
 }
 
 const struct profile *run_profile_at(const struct run_definition *run, int index)

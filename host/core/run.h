@@ -27,6 +27,7 @@ struct image_source {
     double density_scale, majorant_scale;
     int majorant_grid;
     char control[8]; /* --control's kind (none where the estimator takes none) */
+    char filter[12]; /* --filter: trilinear or nearest */
     int empty_rays;  /* rays of zero density in the whole image, not only the tile */
     uint64_t digest; /* run_image_digest of the whole image's rays */
 };
@@ -50,7 +51,7 @@ struct run_definition {
     size_t grid_values;
     /* Its bricked layout (host/cl/grid_bricks.h), counted once: floats and bricks. */
     size_t grid_brick_values, grid_brick_count;
-    char image_choice[96];       /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
+    char image_choice[128];      /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */
     double target_transmittance; /* 0 where the profile's own values are kept */
     unsigned sampling;
     enum precision_policy precision;
@@ -116,6 +117,12 @@ uint64_t run_image_digest(const struct profile *rays, int count);
 
 /* Writes image_choice from the run's image source (its majorant grid, scale and control). */
 void run_image_choice(struct run_definition *run);
+
+/* A volume ray's profile name, the same wherever a ray is made (volume_request.c) or read
+ * back (a partial result): "VOLUME view VIEW ray U,V density scale S", and " filter nearest"
+ * for the nearest-voxel filter (trilinear, the default, adds nothing). */
+void run_ray_name(char *out, size_t size, const char *volume, const char *view, double u, double v,
+                  double density_scale, const char *filter);
 
 /* The profile plane pixel `index` sees. */
 const struct profile *run_profile_at(const struct run_definition *run, int index);

@@ -115,6 +115,8 @@ static void write_image(struct json_writer *w, const struct run_definition *run,
     json_integer(w, "majorant_grid", m->majorant_grid);
     json_real(w, "majorant_scale", m->majorant_scale);
     json_string(w, "control", m->control);
+    if (strcmp(m->filter, "nearest") == 0) /* trilinear, the default, as before filters */
+        json_string(w, "filter", m->filter);
     json_integer(w, "empty_rays", m->empty_rays);
     char digest[32];
     snprintf(digest, sizeof digest, "%016llx", (unsigned long long)m->digest);

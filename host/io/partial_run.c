@@ -234,6 +234,12 @@ static void image_source_of(const struct partial *p, const char *name, struct ru
         tl_usage_error("partial result %s: its control '%s' is not one %s takes", name,
                        text_quoted(text_of(p, "control")), e->name);
     snprintf(m->control, sizeof m->control, "%s", CONTROL_NAMES[control]);
+    const char *filter = text_of(p, "filter"); /* absent: trilinear */
+    if (filter[0] && strcmp(filter, "nearest") != 0)
+        tl_usage_error("partial result %s: its filter '%s' is not nearest (or absent, for "
+                       "trilinear)",
+                       name, text_quoted(filter));
+    snprintf(m->filter, sizeof m->filter, "%s", filter[0] ? filter : "trilinear");
     double empty = number_of(p, "empty_rays");
     if (!is_whole(empty, 0, (double)plane_size(&run->plane)))
         tl_usage_error("partial result %s: its empty_rays is missing or more than its %dx%d rays",
@@ -247,7 +253,7 @@ static void image_source_of(const struct partial *p, const char *name, struct ru
     run_image_choice(run);
 }
 
-/* Whether v (n of them) increases from 0 to 1: a ray's knots z, or its segments' bounds. */
+/* Whether v (n of them) increases from 0 to 1: a ray's segments' bounds. */
 static int increasing_span(const double *v, int n)
 {
     for (int i = 1; i < n; i++)
@@ -289,8 +295,8 @@ static void read_ray(const struct partial *p, const char *name, const struct run
     *at += 2 * (uint64_t)knots + (segments > 0 ? 3 * (uint64_t)segments + 1 : 0);
     int ix = (int)p->index[i] % run->plane.width, iy = (int)p->index[i] / run->plane.width;
     const char *fault = NULL;
-    if (!increasing_span(z, knots) || !finite_not_negative(g, knots))
-        fault = "knots do not increase from z 0 to 1 or have a negative or non-finite mu";
+    if (!profile_knots_in_order(z, knots) || !finite_not_negative(g, knots))
+        fault = "knots do not run in order from z 0 to 1 or have a negative or non-finite mu";
     else if ((segments > 0) != (run->image.majorant_grid > 1))
         fault = "segments do not match its majorant_grid";
     else if (segments > 0 &&
@@ -300,10 +306,10 @@ static void read_ray(const struct partial *p, const char *name, const struct run
              (!finite_not_negative(rate, segments) || !finite_not_negative(control, segments)))
         fault = "segments have a negative or non-finite majorant or control";
     if (!fault) {
-        char ray_name[400]; /* as cli/volume_request.c names the ray */
-        snprintf(ray_name, sizeof ray_name, "%s view %s ray %.17g,%.17g density scale %.17g",
-                 run->image.volume, run->image.view, (ix + 0.5) / run->plane.width,
-                 (iy + 0.5) / run->plane.height, run->image.density_scale);
+        char ray_name[400];
+        run_ray_name(ray_name, sizeof ray_name, run->image.volume, run->image.view,
+                     (ix + 0.5) / run->plane.width, (iy + 0.5) / run->plane.height,
+                     run->image.density_scale, run->image.filter);
         profile_from_knots(ray, ray_name, z, g, knots);
         if (segments > 0)
             profile_set_segments(ray, segments, b, rate, control);
@@ -513,6 +519,9 @@ static const char *image_mismatch(const struct partial *p, const struct run_defi
         return differs_number("majorant scale", number_of(p, "majorant_scale"), m->majorant_scale);
     if (strcmp(text_of(p, "control"), m->control) != 0)
         return differs("control", text_of(p, "control"), m->control);
+    const char *filter = text_of(p, "filter")[0] ? text_of(p, "filter") : "trilinear";
+    if (strcmp(filter, m->filter) != 0)
+        return differs("filter", filter, m->filter);
     char digest[32];
     snprintf(digest, sizeof digest, "%016llx", (unsigned long long)m->digest);
     if (strcmp(text_of(p, "rays_digest"), digest) != 0)

@@ -20,6 +20,7 @@ float *device_grid_build(const struct volume *v, size_t *values)
     for (int a = 0; a < 3; a++)
         grid[a] = (float)v->n[a];
     grid[3] = (float)TL_GRID_DENSE;
+    grid[7] = (float)(v->filter == VOLUME_NEAREST ? TL_GRID_NEAREST : TL_GRID_TRILINEAR);
     for (size_t k = 0; k < (size_t)v->n[2]; k++)
         for (size_t j = 0; j < (size_t)v->n[1]; j++)
             memcpy(grid + TL_GRID_HEADER + ((k + 1) * m[1] + j + 1) * m[0] + 1,

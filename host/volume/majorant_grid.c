@@ -26,26 +26,45 @@ static double hat_integral(double a, double b, double i)
     return F_hi - F_lo;
 }
 
-/* One cell's statistics over the voxels whose hats overlap its box [a, b]. */
+/* The integral over [a, b] of the box of voxel i, [i - 1/2, i + 1/2]: its weight along one
+ * axis with the nearest-voxel filter. */
+static double box_integral(double a, double b, double i)
+{
+    double lo = fmax(a, i - 0.5), hi = fmin(b, i + 0.5);
+    return hi > lo ? hi - lo : 0;
+}
+
+/* A voxel's weight along one axis over [a, b], by the volume's filter. */
+static double footprint_integral(const struct volume *v, double a, double b, double i)
+{
+    return v->filter == VOLUME_NEAREST ? box_integral(a, b, i) : hat_integral(a, b, i);
+}
+
+/* One cell's statistics over the voxels whose footprints (hats, or boxes for the nearest
+ * voxel) overlap its box [a, b]. */
 static void cell_statistics(const struct volume *v, const double a[3], const double b[3],
                             double *max, double *min, double *mean)
 {
     long first[3], last[3];
     for (int axis = 0; axis < 3; axis++) {
-        /* A point x in [a, b] interpolates voxels floor(x) and floor(x) + 1. */
-        first[axis] = (long)floor(a[axis]);
-        last[axis] = (long)floor(b[axis]) + 1;
+        if (v->filter == VOLUME_NEAREST) { /* x in [a, b] takes voxel floor(x + 1/2) */
+            first[axis] = (long)floor(a[axis] + 0.5);
+            last[axis] = (long)floor(b[axis] + 0.5);
+        } else { /* x in [a, b] interpolates voxels floor(x) and floor(x) + 1 */
+            first[axis] = (long)floor(a[axis]);
+            last[axis] = (long)floor(b[axis]) + 1;
+        }
     }
     double hi = 0, lo = INFINITY, integral = 0;
     for (long k = first[2]; k <= last[2]; k++) {
-        double wz = hat_integral(a[2], b[2], (double)k);
+        double wz = footprint_integral(v, a[2], b[2], (double)k);
         for (long j = first[1]; j <= last[1]; j++) {
-            double wyz = wz * hat_integral(a[1], b[1], (double)j);
+            double wyz = wz * footprint_integral(v, a[1], b[1], (double)j);
             for (long i = first[0]; i <= last[0]; i++) {
                 double value = volume_voxel(v, i, j, k);
                 hi = fmax(hi, value);
                 lo = fmin(lo, value);
-                integral += value * wyz * hat_integral(a[0], b[0], (double)i);
+                integral += value * wyz * footprint_integral(v, a[0], b[0], (double)i);
             }
         }
     }

@@ -1,8 +1,8 @@
 /* A coarse grid of N^3 cells over a volume's trilinear support (index box [lo - 1, lo + n]),
  * as pbrt-v4's MajorantGrid: each cell holds the max of the voxels whose interpolation
- * reaches into it, so that it bounds mu everywhere in the cell, and for controls the min of
- * the same voxels (a minorant) and the exact mean of mu over the cell. A DDA walks a ray
- * through the cells. */
+ * (trilinear hats, or the nearest voxel's box) reaches into it, so that it bounds mu
+ * everywhere in the cell, and for controls the min of the same voxels (a minorant) and the
+ * exact mean of mu over the cell. A DDA walks a ray through the cells. */
 #ifndef TL_MAJORANT_GRID_H
 #define TL_MAJORANT_GRID_H
 

@@ -62,8 +62,23 @@ float volume_voxel(const struct volume *v, long i, long j, long k)
     return v->data[((size_t)k * (size_t)v->n[1] + (size_t)j) * (size_t)v->n[0] + (size_t)i];
 }
 
+/* The nearest voxel: floor(p + 1/2) per axis, 0 outside the box. */
+static double nearest_voxel(const struct volume *v, const double p[3])
+{
+    long at[3];
+    for (int a = 0; a < 3; a++) {
+        double voxel = floor(p[a] + 0.5);
+        if (!(voxel >= v->lo[a] && voxel < v->lo[a] + (double)v->n[a]))
+            return 0.0; /* outside the box (or NaN); keeps the casts in range */
+        at[a] = (long)voxel;
+    }
+    return volume_voxel(v, at[0], at[1], at[2]);
+}
+
 double volume_mu_index(const struct volume *v, const double p[3])
 {
+    if (v->filter == VOLUME_NEAREST)
+        return v->density_scale * nearest_voxel(v, p);
     double base[3], f[3];
     for (int a = 0; a < 3; a++) {
         base[a] = floor(p[a]);

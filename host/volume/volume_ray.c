@@ -89,7 +89,10 @@ int volume_ray_pieces(const struct volume *v, const struct volume_ray *ray,
         return 0;
     double o[3], d[3];
     volume_ray_to_index(v, ray, o, d);
-    /* Every crossing of an integer plane strictly inside (enter, exit), and the ends. */
+    /* Every crossing of a plane where the filter changes cell strictly inside (enter, exit),
+     * and the ends: the voxel-centre planes (whole numbers) for trilinear interpolation,
+     * the voxels' faces (halves) for the nearest voxel. */
+    double offset = v->filter == VOLUME_NEAREST ? 0.5 : 0.0;
     size_t capacity = 2;
     for (int a = 0; a < 3; a++)
         capacity += (size_t)v->n[a] + 3;
@@ -103,7 +106,8 @@ int volume_ray_pieces(const struct volume *v, const struct volume_ray *ray,
             continue;
         double pa = o[a] + enter * d[a], pb = o[a] + exit * d[a];
         double lo = fmin(pa, pb), hi = fmax(pa, pb);
-        for (double plane = floor(lo) + 1; plane < hi && count + 1 < capacity; plane++) {
+        for (double plane = floor(lo + offset) + 1 - offset; plane < hi && count + 1 < capacity;
+             plane++) {
             double crossing = (plane - o[a]) / d[a];
             if (crossing > enter && crossing < exit)
                 t[count++] = crossing;
@@ -123,6 +127,14 @@ int volume_ray_pieces(const struct volume *v, const struct volume_ray *ray,
         piece->t1 = t[i + 1];
         /* The cell from the piece's midpoint, away from the planes that bound it. */
         double middle = 0.5 * (t[i] + t[i + 1]);
+        if (v->filter == VOLUME_NEAREST) { /* one voxel: a constant */
+            double p[3];
+            for (int a = 0; a < 3; a++)
+                p[a] = o[a] + middle * d[a];
+            piece->c[0] = volume_mu_index(v, p);
+            piece->c[1] = piece->c[2] = piece->c[3] = 0;
+            continue;
+        }
         long base[3];
         double u0[3];
         for (int a = 0; a < 3; a++) {

@@ -1,7 +1,8 @@
-/* The exact extinction along a ray through a trilinear grid. In index space the ray is
+/* The exact extinction along a ray through a voxel grid. In index space the ray is
  * p(t) = o + t d; between consecutive crossings of the voxel-centre planes (integer index
  * coordinates) it stays in one interpolation cell, where trilinear interpolation of three
- * coordinates linear in t is a cubic polynomial in t. */
+ * coordinates linear in t is a cubic polynomial in t; with the nearest-voxel filter it is
+ * constant between crossings of the voxels' faces (halves), and jumps there. */
 #ifndef TL_VOLUME_RAY_H
 #define TL_VOLUME_RAY_H
 
@@ -31,7 +32,8 @@ int volume_ray_clip(const struct volume *v, const struct volume_ray *ray, double
                     double *exit);
 
 /* The pieces covering the clipped ray, in order, contiguous (one's t1 is the next's t0),
- * *pieces malloc'd (NULL when none); returns their count. Outside them mu is 0. */
+ * *pieces malloc'd (NULL when none); returns their count. Outside them mu is 0. Nearest
+ * pieces are constants (c[1] = c[2] = c[3] = 0), each one voxel's value. */
 int volume_ray_pieces(const struct volume *v, const struct volume_ray *ray,
                       struct cubic_piece **pieces);
 

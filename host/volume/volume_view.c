@@ -49,6 +49,34 @@ struct volume_ray volume_view_ray(const struct volume_view *view, double u, doub
     return ray;
 }
 
+/* The knots of a step function of constant pieces (nearest voxels): two at each change of
+ * value, the one before and the one after, at the same z (a jump), and the ends. */
+static int step_knots(const struct cubic_piece *pieces, int count, double length, double *z,
+                      double *mu)
+{
+    int knots = 0;
+    double value = count && pieces[0].t0 <= 0 ? length * pieces[0].c[0] : 0;
+    z[knots] = 0;
+    mu[knots++] = value;
+    for (int i = 0; i <= count; i++) {
+        /* The value from here on: the piece's, or 0 past the last one and in gaps. */
+        double at = i < count ? pieces[i].t0 : pieces[count - 1].t1;
+        double next = i < count ? length * pieces[i].c[0] : 0;
+        if (i == count && !(at < 1))
+            break;
+        if (next != value && at > 0) {
+            z[knots] = at;
+            mu[knots++] = value;
+            z[knots] = at;
+            mu[knots++] = next;
+            value = next;
+        }
+    }
+    z[knots] = 1;
+    mu[knots++] = value;
+    return knots;
+}
+
 int volume_view_profile(const struct volume *v, const struct volume_view *view, double u, double vv,
                         const char *option, double **z, double **mu)
 {
@@ -64,10 +92,15 @@ int volume_view_profile(const struct volume *v, const struct volume_view *view, 
     struct cubic_piece *pieces;
     int count = volume_ray_pieces(v, &ray, &pieces);
     double length = fabs(ray.direction[view->axis]);
-    *z = malloc(((size_t)count + 3) * sizeof **z);
-    *mu = malloc(((size_t)count + 3) * sizeof **mu);
+    *z = malloc((2 * (size_t)count + 3) * sizeof **z);
+    *mu = malloc((2 * (size_t)count + 3) * sizeof **mu);
     if (!*z || !*mu)
         tl_runtime_error("out of memory for a ray's profile");
+    if (v->filter == VOLUME_NEAREST) {
+        int knots = step_knots(pieces, count, length, *z, *mu);
+        free(pieces);
+        return knots;
+    }
     int knots = 0;
     (*z)[knots] = 0;
     (*mu)[knots++] = count && pieces[0].t0 <= 0 ? length * pieces[0].c[0] : 0;

@@ -23,11 +23,12 @@ void volume_view_init(struct volume_view *view, const struct volume *v, const ch
 struct volume_ray volume_view_ray(const struct volume_view *view, double u, double v);
 
 /* The ray as a 1D profile on [0, 1]: z = t and mu scaled by the ray's length L, so that
- * every optical depth is kept, as knots (z strictly increasing from 0 to 1) between which
- * it is linear: exact where the ray runs along an index axis of the grid (trilinear
- * interpolation is then linear between voxel-centre planes); elsewhere the ray is cubic
- * between them and this is a usage error naming option. Returns the knot count; *z and *mu
- * malloc'd. */
+ * every optical depth is kept, as knots (z increasing from 0 to 1) between which it is
+ * linear: exact where the ray runs along an index axis of the grid (trilinear
+ * interpolation is then linear between voxel-centre planes, and the nearest voxel constant
+ * between the voxels' faces, where two knots at one z make each jump); elsewhere the ray is
+ * cubic between them and this is a usage error naming option. Returns the knot count; *z
+ * and *mu malloc'd. */
 int volume_view_profile(const struct volume *v, const struct volume_view *view, double u, double vv,
                         const char *option, double **z, double **mu);
 

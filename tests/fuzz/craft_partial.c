@@ -110,8 +110,8 @@ static void image_classes(const struct tlp *seed)
         exit(2);
     }
     int k = (int)knots, g = k, b = 2 * k, rate = b + (int)segments + 1;
-    ray_value(seed, "image_first_z", 5, 0, 0.5, 0, "knots do not increase from z 0 to 1");
-    ray_value(seed, "image_z_back", 5, 1, 0.0, 0, "knots do not increase from z 0 to 1");
+    ray_value(seed, "image_first_z", 5, 0, 0.5, 0, "knots do not run in order from z 0 to 1");
+    ray_value(seed, "image_z_back", 5, 1, 0.0, 0, "knots do not run in order from z 0 to 1");
     ray_value(seed, "image_mu_negative", 5, g + 1, -1.0, 0, "a negative or non-finite mu");
     ray_value(seed, "image_mu_nan", 5, g + 1, NAN, 0, "a negative or non-finite mu");
     ray_value(seed, "image_mu_raised", 5, g + k / 2, 1.0, 1, "rays make another medium");
