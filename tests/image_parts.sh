@@ -119,16 +119,18 @@ for case in "sphere|--volume sphere --size 12x10 --majorant-grid 4|another mediu
     "view|--volume cloud --size 12x10 --majorant-grid 4 --view -z|another view (-z, not +z)" \
     "size|--volume cloud --size 12x11 --majorant-grid 4|another image size (12x11, not 12x10)" \
     "control|--volume cloud --size 12x10 --majorant-grid 4 --control min|another control (min, not mean)" \
-    "filter|--volume cloud --size 12x10 --majorant-grid 4 --filter nearest|another filter (nearest, not trilinear)"; do
+    "filter|--volume cloud --size 12x10 --majorant-grid 4 --filter nearest|another filter (nearest, not trilinear)" \
+    "camera|--volume cloud --size 12x10 --majorant-grid 4 --filter nearest --camera 2,0.5,0.5:0.5,0.5,0.5:40|another view (camera, not +z)"; do
     IFS='|' read -r name options message <<<"$case"
     # shellcheck disable=SC2086 # the options' words
     "$TRACKLAB" "${other[@]}" $options --partial "$WORK/$name.tlp" || fail "render the $name part"
     expect_status 2 "merge: $WORK/$name.tlp does not belong with $first: $message" -- \
         merge "$first" "$WORK/$name.tlp" --csv out.csv
 done
-# The nearest-voxel filter's image in parts, and resumed from a part alone (the filter comes
-# from the file): the one-piece rows.
-nearest=(render --quiet --volume cloud --size 12x10 --majorant-grid 4 --filter nearest --seed 5)
+# The nearest-voxel filter's image through a camera in parts, and resumed from a part alone
+# (the filter and the camera come from the file): the one-piece rows.
+nearest=(render --quiet --volume cloud --size 12x10 --majorant-grid 4 --filter nearest --seed 5
+    --camera 2.2,0.9,1.6:0.5,0.5,0.5:35)
 "$TRACKLAB" "${nearest[@]}" --samples 5000 --csv "$WORK/nearest.csv" &&
     "$TRACKLAB" "${nearest[@]}" --samples 5000 --tile 0:12,0:4 --partial "$WORK/n_a.tlp" &&
     "$TRACKLAB" "${nearest[@]}" --samples 2048 --tile 0:12,4:10 --partial "$WORK/n_b.tlp" &&
@@ -141,6 +143,10 @@ if "$TRACKLAB" merge --quiet "$WORK/n_a.tlp" "$WORK/n_c.tlp" --csv "$WORK/n_merg
 else
     fail "the nearest filter's image in parts differs from the one-piece run"
 fi
+"$TRACKLAB" "${nearest[@]/35/36}" --samples 5000 --tile 0:12,4:10 --partial "$WORK/n_d.tlp" ||
+    fail "render another camera's part"
+expect_status 2 "does not belong with $WORK/n_a.tlp: another camera (2.2,0.9,1.6:0.5,0.5,0.5:36, \
+not 2.2,0.9,1.6:0.5,0.5,0.5:35)" -- merge "$WORK/n_a.tlp" "$WORK/n_d.tlp" --csv out.csv
 "$TRACKLAB" render --quiet --profile bump --size 12x10 --samples 5000 --partial "$WORK/plane.tlp" ||
     fail "render a plane's part"
 # The format's version: 2 for an image run's file (its rays), still 1 for a plane's.

@@ -1,6 +1,7 @@
 """What the volume tests under Debian's system Python share (its python3-openvdb is built
 for that Python, not the project's environment): the libraries or a skip, and the checks'
 tally."""
+import math
 import os
 import sys
 
@@ -99,6 +100,66 @@ def step_knots(dense, f, axis, first, second, along, unit):
             z += [face, face]
             mu += [values[j - 1], values[j]]
     return np.array(z + [1.0]), np.array(mu + [values[-1]])
+
+
+def camera_ray_knots(grid, eye, target, fov, u, v, scale, with_length=False):
+    """z and mu of a pinhole camera's ray through (u, v) with the nearest-voxel filter: the
+    ray from the eye towards forward + (2u - 1) s right + (1 - 2v) s up (s = tan(fov / 2),
+    up +y, or +z where the camera looks along y), cut to the support (the active box widened
+    by one voxel) in index space, constant between crossings of the voxels' faces; z = 0 to
+    1 across the cut, mu times its world length (returned too with_length). A ray that
+    misses the support: mu = 0."""
+    import numpy as np
+
+    eye, target = np.array(eye, dtype=float), np.array(target, dtype=float)
+    forward = (target - eye) / np.linalg.norm(target - eye)
+    up = np.array([0.0, 0.0, 1.0]) if abs(forward[1]) > 0.999 else np.array([0.0, 1.0, 0.0])
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    spread = math.tan(math.radians(fov) / 2)
+    direction = forward + (2 * u - 1) * spread * right + (1 - 2 * v) * spread * up
+    o = np.array(grid.transform.worldToIndex(tuple(eye)))
+    d = np.array(grid.transform.worldToIndex(tuple(eye + direction))) - o
+    lo, hi = (np.array(b, dtype=float) for b in grid.evalActiveVoxelBoundingBox())
+    box_lo, box_hi = lo - 1, hi + 1
+    enter, leave = 0.0, math.inf
+    for a in range(3):
+        if d[a] == 0:
+            if not box_lo[a] <= o[a] <= box_hi[a]:
+                return (np.array([0.0, 1.0]), np.zeros(2)) + ((0.0,) if with_length else ())
+            continue
+        ta, tb = sorted(((box_lo[a] - o[a]) / d[a], (box_hi[a] - o[a]) / d[a]))
+        enter, leave = max(enter, ta), min(leave, tb)
+    if not enter < leave:
+        return (np.array([0.0, 1.0]), np.zeros(2)) + ((0.0,) if with_length else ())
+    cuts = [enter, leave]
+    for a in range(3):
+        if d[a] == 0:
+            continue
+        pa, pb = sorted((o[a] + enter * d[a], o[a] + leave * d[a]))
+        for face in np.arange(math.floor(pa + 0.5) + 0.5, pb, 1.0):
+            t = (face - o[a]) / d[a]
+            if enter < t < leave:
+                cuts.append(t)
+    cuts = np.unique(cuts)
+    ilo = np.array(lo, dtype=int)
+    dense = np.zeros(np.array(hi, dtype=int) - ilo + 1, dtype=np.float32)
+    grid.copyToArray(dense, ijk=tuple(int(c) for c in ilo))
+    length = np.linalg.norm(direction) * (leave - enter)
+    values = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        voxel = np.floor(o + 0.5 * (a + b) * d + 0.5).astype(int) - ilo
+        inside = np.all(voxel >= 0) and np.all(voxel < dense.shape)
+        values.append(scale * length * float(dense[tuple(voxel)]) if inside else 0.0)
+    z, mu = [0.0], [values[0]]
+    for k in range(1, len(values)):
+        if values[k] != values[k - 1]:
+            at = (cuts[k] - enter) / (leave - enter)
+            z += [at, at]
+            mu += [values[k - 1], values[k]]
+    knots = (np.array(z + [1.0]), np.array(mu + [values[-1]]))
+    return knots + ((length,) if with_length else ())
 
 
 def read_csv_knots(text):

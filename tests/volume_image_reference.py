@@ -1,7 +1,7 @@
 """An image run (render --volume without --ray: one ray per pixel) against an independent
 reference: the built-ins written as .vdb by `tracklab volumes make` and one converted to
 NanoVDB, read back with Debian's pyopenvdb; every pixel's ray computed here from the voxels
-(trilinear, and for the cloud the nearest-voxel filter too),
+(trilinear, and for the cloud the nearest-voxel filter too, and a pinhole camera's rays),
 its exact transmittance against the T column, and the closed forms of scripts/reference.py
 (numpy, no code shared with the program) at the run's fixed parameters against the reference
 columns, to 1e-9; on majorant grids, each ray's segments found here from the voxels and the
@@ -19,7 +19,7 @@ import subprocess
 import sys
 import tempfile
 
-from volume_checks import Checks, ray_knots, require_libraries
+from volume_checks import Checks, camera_ray_knots, ray_knots, require_libraries
 
 np, vdb = require_libraries()
 TRACKLAB, CHECK_PLANE, FIXTURES, REFERENCE_PY = sys.argv[1:5]
@@ -154,6 +154,42 @@ def check_image(path, label, grid, view, scale, estimator, work, nearest=False):
           f"forms: {(statistics.stdout + statistics.stderr)[-600:]}")
     print(f"{label} {estimator}: {len(rows)} rays ({empty} empty), reference columns within "
           f"{worst:.2g}; {statistics.stdout.strip().splitlines()[-1] if statistics.stdout else ''}")
+
+
+def check_camera_image(path, grid, estimator, work):
+    """A pinhole camera's image (nearest voxels): every pixel's exact T against its ray
+    computed here, each ray's majorant the largest voxel times its own length (one segment
+    per ray: the rays differ in length), rays that miss the support empty, and the means
+    against the closed forms (check_plane)."""
+    eye, target, fov, scale = (2.2, 0.9, 1.6), (0.5, 0.5, 0.5), 35.0, 3.0
+    spec = ",".join(map(repr, eye)) + ":" + ",".join(map(repr, target)) + f":{fov!r}"
+    out = os.path.join(work, "camera.csv")
+    got = run(TRACKLAB, "render", "-q", "--estimator", estimator, "--volume", path, "--camera",
+              spec, "--filter", "nearest", "--density-scale", repr(scale), "--size",
+              f"{SIZE}x{SIZE}", "--samples", str(SAMPLES), "--seed", "5", "--csv", out)
+    check(got.returncode == 0, f"camera {estimator}: exit {got.returncode}, {got.stderr}")
+    if got.returncode != 0:
+        return
+    meta, rows = read_run(out)
+    top = scale * grid.evalMinMax()[1]
+    empty = 0
+    for row in rows:
+        u, v = float(row["u"]), float(row["v"])
+        z, mu, length = camera_ray_knots(grid, eye, target, fov, u, v, scale, with_length=True)
+        depth = float(np.sum(0.5 * (mu[1:] + mu[:-1]) * np.diff(z)))
+        empty += depth == 0.0
+        check(close(float(row["T"]), math.exp(-depth)),
+              f"camera pixel ({row['ix']}, {row['iy']}): T {row['T']}, exact {math.exp(-depth)!r}")
+        if depth > 0.0 and "mubar" in row:
+            check(close(float(row["mubar"]), top * length),
+                  f"camera pixel ({row['ix']}, {row['iy']}): mubar {row['mubar']}, the largest "
+                  f"voxel times the ray's length {top * length!r}")
+    check(int(meta["empty_rays"]) == empty,
+          f"camera: {meta['empty_rays']} empty rays in the metadata, {empty} here")
+    statistics = run(CHECK_PLANE, out)
+    check(statistics.returncode == 0, f"camera {estimator}: the means against the closed "
+          f"forms: {(statistics.stdout + statistics.stderr)[-600:]}")
+    print(f"camera {spec} {estimator}: {len(rows)} rays ({empty} empty), T exact")
 
 
 def hat_weights(edges, count):
@@ -409,6 +445,8 @@ with tempfile.TemporaryDirectory() as work:
     for estimator in ("rrt", "weighted-delta", "ray-marching"):
         check_image(volumes[1][1], "cloud -x x2.0 nearest", vdb.read(volumes[1][1], "density"),
                     "-x", 2.0, estimator, work, nearest=True)
+    for estimator in ("rrt", "delta"):
+        check_camera_image(volumes[1][1], vdb.read(volumes[1][1], "density"), estimator, work)
     # Majorant grids: each ray's segments found here from the voxels (cells' bounds and
     # exact means, the cells the ray crosses) and the closed forms summed over them.
     cloud = vdb.read(volumes[1][1], "density")

@@ -1,8 +1,8 @@
 """A volume ray's medium against an independent reference: built-ins written as .vdb by
 `tracklab volumes make`, read back with Debian's pyopenvdb; the ray's knots computed here
 from the voxels (bilinear interpolation across the view, the voxel-centre planes along it;
-for the nearest-voxel filter the voxel across it and its faces along it) against `tracklab
-profile`, and the closed forms of scripts/reference.py (numpy, no code
+for the nearest-voxel filter the voxel across it and its faces along it, also for a pinhole
+camera's ray) against `tracklab profile`, and the closed forms of scripts/reference.py (numpy, no code
 shared with the program) on those knots against the reference columns of `tracklab render
 --volume` (tests/check_plane.c, 1e-9) for every estimator it covers; a rotated grid refused.
 
@@ -14,7 +14,7 @@ import subprocess
 import sys
 import tempfile
 
-from volume_checks import Checks, ray_knots, read_csv_knots, require_libraries
+from volume_checks import Checks, camera_ray_knots, ray_knots, read_csv_knots, require_libraries
 
 np, vdb = require_libraries()
 TRACKLAB, CHECK_PLANE, REFERENCE = sys.argv[1:4]
@@ -37,24 +37,35 @@ PLANES = {
 }
 
 with tempfile.TemporaryDirectory() as work:
-    # The last two with the nearest-voxel filter, their points off the voxels' faces.
+    # The last three with the nearest-voxel filter, their points off the voxels' faces, the
+    # last a pinhole camera's ray (axis "camera", its eye, target and angle for the sign).
     cases = [("cloud", 2, 1, 0.5, 0.5, 4.0, False), ("cloud", 0, -1, 0.35, 0.6, 3.0, False),
              ("slab", 2, 1, 0.3, 0.7, 1.0, False), ("slab", 1, -1, 0.5, 0.45, 2.0, False),
-             ("cloud", 2, 1, 0.37, 0.61, 4.0, True), ("slab", 1, -1, 0.3, 0.42, 2.0, True)]
+             ("cloud", 2, 1, 0.37, 0.61, 4.0, True), ("slab", 1, -1, 0.3, 0.42, 2.0, True),
+             ("cloud", "camera", ((2.2, 0.9, 1.6), (0.5, 0.5, 0.5), 35.0), 0.6, 0.45, 3.0, True)]
     for case, (name, axis, sign, u, v, scale, nearest) in enumerate(cases):
         path = os.path.join(work, name + ".vdb")
         if not os.path.exists(path):
             made = run(TRACKLAB, "volumes", "make", name, "--out", path)
             check(made.returncode == 0, f"volumes make {name}: {made.stderr}")
         grid = vdb.read(path, "density")
-        view = ("+" if sign > 0 else "-") + "xyz"[axis]
-        medium = ["--volume", path, "--view", view, "--ray", f"{u},{v}", "--density-scale",
+        if axis == "camera":
+            eye, target, fov = sign
+            spec = ",".join(map(repr, eye)) + ":" + ",".join(map(repr, target)) + f":{fov!r}"
+            view, looking = "camera " + spec, ["--camera", spec]
+            z, mu = camera_ray_knots(grid, eye, target, fov, u, v, scale)
+        else:
+            view = ("+" if sign > 0 else "-") + "xyz"[axis]
+            looking = ["--view", view]
+            z, mu = ray_knots(grid, axis, sign, u, v, scale, nearest)
+        medium = ["--volume", path, *looking, "--ray", f"{u},{v}", "--density-scale",
                   str(scale)] + (["--filter", "nearest"] if nearest else [])
-        z, mu = ray_knots(grid, axis, sign, u, v, scale, nearest)
         exported = run(TRACKLAB, "profile", *medium)
         check(exported.returncode == 0, f"profile {medium}: {exported.stderr}")
         theirs = read_csv_knots(exported.stdout)
-        same_z = theirs.shape == (2, len(z)) and np.max(np.abs(theirs[0] - z)) <= 1e-15
+        # The camera's crossings come from its own arithmetic here, the views' exactly.
+        z_tolerance = 1e-12 if axis == "camera" else 1e-15
+        same_z = theirs.shape == (2, len(z)) and np.max(np.abs(theirs[0] - z)) <= z_tolerance
         check(same_z and np.max(np.abs(theirs[1] - mu)) <= 1e-12 * np.max(mu),
               f"{name} {view} {u},{v}{' nearest' if nearest else ''}: knots differ from the "
               f"voxels' "

@@ -76,6 +76,7 @@ static void calibrate_profile(const struct parsed_args *args, const struct estim
     struct parsed_args a = *args;
     a.value[OPT_PROFILE] = "bump";
     a.value[OPT_VOLUME] = a.value[OPT_VIEW] = a.value[OPT_RAY] = a.value[OPT_DENSITY_SCALE] = NULL;
+    a.value[OPT_FILTER] = NULL;
     a.value[OPT_TRANSMITTANCE] = "0.05";
     const struct estimator_param *x = &e->params[e->x_param];
     int width = x->integer ? (int)fmin(x->default_hi - x->default_lo + 1, 64) : 64;

@@ -8,6 +8,7 @@
 
 #include "cli/arguments.h"
 #include "cli/image_measurement.h"
+#include "cli/volume_request.h"
 #include "cli/values.h"
 #include "core/fail.h"
 #include "core/result.h"
@@ -237,10 +238,10 @@ int command_sweep(int argc, char **argv)
                     cases[i].error, cases[i].lookups);
     }
     mark_best(cases, count);
-    char title[512];
-    snprintf(title, sizeof title, "Sweep of %s, view %s, image %s, %s samples per ray",
-             args.value[OPT_VOLUME], args.value[OPT_VIEW] ? args.value[OPT_VIEW] : "+z",
-             args.value[OPT_SIZE] ? args.value[OPT_SIZE] : "32x32",
+    char title[512], looking[160];
+    volume_request_looking(&args, looking, sizeof looking);
+    snprintf(title, sizeof title, "Sweep of %s, %s, image %s, %s samples per ray",
+             args.value[OPT_VOLUME], looking, args.value[OPT_SIZE] ? args.value[OPT_SIZE] : "32x32",
              args.value[OPT_SAMPLES] ? args.value[OPT_SAMPLES] : "4096");
     if (args.value[OPT_CSV])
         write_output(args.value[OPT_CSV], cases, count, title, 0);

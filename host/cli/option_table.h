@@ -81,6 +81,7 @@ enum option_id {
     OPT_CONTROL,
     OPT_LOOKUP,
     OPT_FILTER,
+    OPT_CAMERA,
     OPT_FIXED_COUNT,
     /* then one per estimator parameter name, in registry order of first use */
 };

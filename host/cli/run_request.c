@@ -309,11 +309,12 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
         tl_usage_error("%s takes no control (mu_c): drop --control", e->name);
     volume_request_image_medium(args, width, height, takes_control, &r->image);
     const struct image_medium *m = &r->image;
-    if (m->majorant_cells > 1 && !e->segments)
-        tl_usage_error("%s does not run on majorant segments (--majorant-grid %d): give "
-                       "--majorant-grid 1, or an estimator that does (%s)",
-                       e->name, m->majorant_cells, estimator_segment_names());
-    if (m->majorant_cells > 1 && !e->unbiased && m->majorant_scale < 1.0)
+    if (m->segmented && !e->segments)
+        tl_usage_error("%s does not run on majorant segments (--majorant-grid %d%s): give "
+                       "--majorant-grid 1%s, or an estimator that does (%s)",
+                       e->name, m->majorant_cells, args->value[OPT_CAMERA] ? ", --camera" : "",
+                       args->value[OPT_CAMERA] ? " and --view" : "", estimator_segment_names());
+    if (m->segmented && !e->unbiased && m->majorant_scale < 1.0)
         tl_usage_error("%s on majorant segments needs majorants that bound mu: give "
                        "--majorant-scale 1 or more",
                        e->name);
@@ -324,10 +325,11 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
                        text_quoted(args->value[OPT_VOLUME]));
     run->rays = m->rays;
     const struct profile *deepest = &m->rays[m->densest];
-    char name[512];
-    snprintf(name, sizeof name, "%s view %s, image %dx%d, densest ray %.17g,%.17g",
-             args->value[OPT_VOLUME], args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", width,
-             height, (m->densest % width + 0.5) / width, (m->densest / width + 0.5) / height);
+    char name[512], looking[160];
+    volume_request_looking(args, looking, sizeof looking);
+    snprintf(name, sizeof name, "%s %s, image %dx%d, densest ray %.17g,%.17g",
+             args->value[OPT_VOLUME], looking, width, height, (m->densest % width + 0.5) / width,
+             (m->densest / width + 0.5) / height);
     /* The run's own profile, which the metadata describes, is the densest ray's. */
     profile_from_knots(&run->profile, name, deepest->knot_z, deepest->knot_g, deepest->knot_count);
     run->plane = (struct plane){.width = width, .height = height, .has_y = 1};
@@ -338,7 +340,14 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
     struct image_source *source = &run->image;
     snprintf(source->volume, sizeof source->volume, "%s", args->value[OPT_VOLUME]);
     snprintf(source->view, sizeof source->view, "%s",
-             args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z");
+             args->value[OPT_CAMERA] ? "camera"
+             : args->value[OPT_VIEW] ? args->value[OPT_VIEW]
+                                     : "+z");
+    if (args->value[OPT_CAMERA]) {
+        if (strlen(args->value[OPT_CAMERA]) >= sizeof source->camera)
+            tl_usage_error("--camera: at most %zu characters", sizeof source->camera - 1);
+        snprintf(source->camera, sizeof source->camera, "%s", args->value[OPT_CAMERA]);
+    }
     source->density_scale = args->value[OPT_DENSITY_SCALE]
                                 ? parse_real("--density-scale", args->value[OPT_DENSITY_SCALE])
                                 : 1.0;
@@ -474,7 +483,7 @@ void run_request_resume(struct run_request *r, const struct parsed_args *args, c
         OPT_ESTIMATOR, OPT_TRANSMITTANCE, OPT_SIZE,          OPT_SEED,           OPT_STREAM,
         OPT_SAMPLING,  OPT_PRECISION,     OPT_TILE,          OPT_SAMPLE_RANGE,   OPT_VIEW,
         OPT_RAY,       OPT_DENSITY_SCALE, OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE, OPT_CONTROL,
-        OPT_LOOKUP,    OPT_FILTER};
+        OPT_LOOKUP,    OPT_FILTER,        OPT_CAMERA};
     const struct option_spec *table;
     int count = option_table(&table);
     for (int i = 0; i < count; i++) {

@@ -17,8 +17,8 @@
 int volume_requested(const struct parsed_args *args)
 {
     static const int needs_volume[] = {
-        OPT_VIEW,           OPT_RAY,     OPT_DENSITY_SCALE, OPT_MAJORANT_GRID,
-        OPT_MAJORANT_SCALE, OPT_CONTROL, OPT_LOOKUP,        OPT_FILTER};
+        OPT_VIEW,    OPT_RAY,    OPT_DENSITY_SCALE, OPT_MAJORANT_GRID, OPT_MAJORANT_SCALE,
+        OPT_CONTROL, OPT_LOOKUP, OPT_FILTER,        OPT_CAMERA};
     if (args->value[OPT_VOLUME]) {
         if (args->value[OPT_PROFILE])
             tl_usage_error("--volume and --profile both name the medium: give one of them");
@@ -97,7 +97,12 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
         output_plan_input("--volume", spec);
     volume->density_scale = scale;
     volume->filter = (enum volume_filter)volume_request_filter(args);
-    volume_view_init(view, volume, "--view", view_text);
+    if (args->value[OPT_CAMERA] && args->value[OPT_VIEW])
+        tl_usage_error("--camera and --view both choose the view: give one of them");
+    if (args->value[OPT_CAMERA])
+        volume_view_init_camera(view, volume, "--camera", args->value[OPT_CAMERA]);
+    else
+        volume_view_init(view, volume, "--view", view_text);
 }
 
 /* The ray's line in the grid's box coordinates, z in [0, 1] for its t, and the unit that
@@ -110,7 +115,7 @@ static struct profile_line ray_line(const struct volume *volume, const struct vo
     double o[3], d[3];
     volume_ray_to_index(volume, &ray, o, d);
     struct profile_line line;
-    line.unit = volume->density_scale * fabs(ray.direction[view->axis]);
+    line.unit = volume->density_scale * volume_view_ray_length(view, &ray);
     for (int a = 0; a < 3; a++) {
         line.origin[a] = o[a] + ray.t0 * d[a] - volume->lo[a];
         line.direction[a] = (ray.t1 - ray.t0) * d[a];
@@ -123,10 +128,11 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
                         const struct volume_view *view, double u, double w, struct profile *profile)
 {
     double *z, *mu;
-    int knots = volume_view_profile(volume, view, u, w, "--view", &z, &mu);
-    char name[400];
-    run_ray_name(name, sizeof name, args->value[OPT_VOLUME],
-                 args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", u, w, volume->density_scale,
+    int knots =
+        volume_view_profile(volume, view, u, w, view->camera ? "--camera" : "--view", &z, &mu);
+    char name[400], looking[160];
+    volume_request_looking(args, looking, sizeof looking);
+    run_ray_name(name, sizeof name, args->value[OPT_VOLUME], looking, u, w, volume->density_scale,
                  FILTER_NAMES[volume->filter]);
     profile_from_knots(profile, name, z, mu, knots);
     profile->line = ray_line(volume, view, u, w);
@@ -135,6 +141,12 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
 }
 
 const char *const FILTER_NAMES[] = {"trilinear", "nearest", NULL};
+
+void volume_request_looking(const struct parsed_args *args, char *out, size_t size)
+{
+    const char *view = args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z";
+    run_looking(out, size, args->value[OPT_CAMERA] ? "camera" : view, args->value[OPT_CAMERA]);
+}
 
 int volume_request_filter(const struct parsed_args *args)
 {
@@ -198,8 +210,15 @@ static int segment_ray(const struct volume *volume, const struct volume_view *vi
     struct volume_ray line = volume_view_ray(view, u, w);
     struct majorant_segment *cells;
     int m = majorant_grid_segments(grid, volume, &line, &cells);
-    if (m <= 0)
+    if (m <= 0 && !view->camera)
         tl_runtime_error("the ray through %g,%g crosses no majorant cell", u, w);
+    if (m <= 0) { /* a camera's ray that misses the support: one segment of nothing */
+        cells = malloc(sizeof *cells);
+        if (!cells)
+            tl_runtime_error("out of memory for a ray's segments");
+        *cells = (struct majorant_segment){0.0, 1.0, 0.0, 0.0, 0.0};
+        m = 1;
+    }
     double *b = malloc((size_t)(3 * m + 1) * sizeof *b);
     *cells_out = malloc((size_t)(3 * m) * sizeof **cells_out);
     if (!b || !*cells_out)
@@ -322,12 +341,13 @@ float *volume_request_grid(const struct parsed_args *args, size_t *values)
 }
 
 /* One cell over the whole support (a grid of 1): its majorant (scale x the largest voxel)
- * and its control of `kind`, in a ray's units (times the ray's length along the view). */
+ * and its control of `kind`, in a ray's units (times the ray's length along the view; a
+ * camera's rays have lengths of their own, so for it the world values themselves). */
 static void global_constants(const struct majorant_grid *grid, const struct volume_view *view,
                              enum control_kind kind, double scale, double *majorant,
                              double *control)
 {
-    double length = view->hi[view->axis] - view->lo[view->axis];
+    double length = view->camera ? 1.0 : view->hi[view->axis] - view->lo[view->axis];
     *majorant = scale * grid->max[0] * length;
     *control = cell_control(kind, grid->max[0], grid->min[0], grid->mean[0]) * length;
 }
@@ -453,14 +473,17 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
     struct majorant_grid grid;
     majorant_grid_build(&grid, &volume, m->majorant_cells);
     image_rays(args, &volume, &view, width, height, m->rays);
-    double length = view.hi[view.axis] - view.lo[view.axis];
-    if (m->majorant_cells > 1) {
+    /* A camera's rays differ in length, so even one cell gives each its own majorant: as
+     * a segment, in its own units. */
+    m->segmented = m->majorant_cells > 1 || view.camera;
+    if (m->segmented) {
         for (int i = 0; i < m->count; i++) {
             struct profile plain = m->rays[i];
-            double *cells;
-            segment_ray(&volume, &view, &grid, &plain, (i % width + 0.5) / width,
-                        (i / width + 0.5) / height, &m->rays[i], &cells);
-            set_segment_constants(&m->rays[i], cells, length, kind, m->majorant_scale);
+            double *cells, u = (i % width + 0.5) / width, w = (i / width + 0.5) / height;
+            struct volume_ray line = volume_view_ray(&view, u, w);
+            segment_ray(&volume, &view, &grid, &plain, u, w, &m->rays[i], &cells);
+            set_segment_constants(&m->rays[i], cells, volume_view_ray_length(&view, &line), kind,
+                                  m->majorant_scale);
             free(cells);
             profile_free(&plain);
         }

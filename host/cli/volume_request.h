@@ -32,6 +32,10 @@ float *volume_request_grid(const struct parsed_args *args, size_t *values);
 extern const char *const FILTER_NAMES[];
 int volume_request_filter(const struct parsed_args *args);
 
+/* How the options look at the volume, in words (core/run.h's run_looking): "view +z" or
+ * "camera EYE:TARGET:FOV". */
+void volume_request_looking(const struct parsed_args *args, char *out, size_t size);
+
 /* --ray's point (u, v) (default 0.5,0.5). */
 void volume_request_ray_point(const struct parsed_args *args, double point[2]);
 
@@ -90,6 +94,7 @@ struct image_medium {
     char control_kind[8]; /* none, mean, mid or min */
     int majorant_cells;   /* --majorant-grid */
     double majorant_scale;
+    int segmented; /* rays with segments: a grid above one cell, or a camera's rays */
 };
 
 /* controls 0: the estimator takes no control (mu_c), so segments get none. */

@@ -61,12 +61,20 @@ void run_image_choice(struct run_definition *run)
              default_filter(m->filter) ? "" : m->filter);
 }
 
-void run_ray_name(char *out, size_t size, const char *volume, const char *view, double u, double v,
-                  double density_scale, const char *filter)
+void run_ray_name(char *out, size_t size, const char *volume, const char *looking, double u,
+                  double v, double density_scale, const char *filter)
 {
-    snprintf(out, size, "%s view %s ray %.17g,%.17g density scale %.17g%s%s", volume, view, u, v,
+    snprintf(out, size, "%s %s ray %.17g,%.17g density scale %.17g%s%s", volume, looking, u, v,
              density_scale, default_filter(filter) ? "" : " filter ",
              default_filter(filter) ? "" : filter);
+}
+
+void run_looking(char *out, size_t size, const char *view, const char *camera)
+{
+    if (strcmp(view, "camera") == 0)
+        snprintf(out, size, "camera %s", camera);
+    else
+        snprintf(out, size, "view %s", view);
 }
 
 const struct profile *run_profile_at(const struct run_definition *run, int index)

@@ -26,10 +26,11 @@ struct image_source {
     char view[32];
     double density_scale, majorant_scale;
     int majorant_grid;
-    char control[8]; /* --control's kind (none where the estimator takes none) */
-    char filter[12]; /* --filter: trilinear or nearest */
-    int empty_rays;  /* rays of zero density in the whole image, not only the tile */
-    uint64_t digest; /* run_image_digest of the whole image's rays */
+    char control[8];  /* --control's kind (none where the estimator takes none) */
+    char filter[12];  /* --filter: trilinear or nearest */
+    char camera[128]; /* --camera's EYE:TARGET:FOV where view is "camera" */
+    int empty_rays;   /* rays of zero density in the whole image, not only the tile */
+    uint64_t digest;  /* run_image_digest of the whole image's rays */
 };
 
 struct run_definition {
@@ -119,10 +120,15 @@ uint64_t run_image_digest(const struct profile *rays, int count);
 void run_image_choice(struct run_definition *run);
 
 /* A volume ray's profile name, the same wherever a ray is made (volume_request.c) or read
- * back (a partial result): "VOLUME view VIEW ray U,V density scale S", and " filter nearest"
- * for the nearest-voxel filter (trilinear, the default, adds nothing). */
-void run_ray_name(char *out, size_t size, const char *volume, const char *view, double u, double v,
-                  double density_scale, const char *filter);
+ * back (a partial result): "VOLUME LOOKING ray U,V density scale S", LOOKING "view +z" or
+ * "camera EYE:TARGET:FOV" (run_looking), and " filter nearest" for the nearest-voxel filter
+ * (trilinear, the default, adds nothing). */
+void run_ray_name(char *out, size_t size, const char *volume, const char *looking, double u,
+                  double v, double density_scale, const char *filter);
+
+/* How an image source looks at its volume, in words: "view +z", or "camera EYE:TARGET:FOV"
+ * where its view is "camera". */
+void run_looking(char *out, size_t size, const char *view, const char *camera);
 
 /* The profile plane pixel `index` sees. */
 const struct profile *run_profile_at(const struct run_definition *run, int index);

@@ -111,6 +111,8 @@ static void write_image(struct json_writer *w, const struct run_definition *run,
     json_string(w, "medium", "image");
     json_string(w, "volume", m->volume);
     json_string(w, "view", m->view);
+    if (strcmp(m->view, "camera") == 0)
+        json_string(w, "camera", m->camera);
     json_real(w, "density_scale", m->density_scale);
     json_integer(w, "majorant_grid", m->majorant_grid);
     json_real(w, "majorant_scale", m->majorant_scale);

@@ -201,6 +201,12 @@ static void check_snapshots(const struct partial *p, const char *name)
 
 /* ---- an image run's medium ---- */
 
+/* Whether an image's rays have segments: on a grid above one cell, or a camera's. */
+static int image_segmented(const struct image_source *m)
+{
+    return m->majorant_grid > 1 || strcmp(m->view, "camera") == 0;
+}
+
 /* The header's image fields, each as the command line would have taken it. */
 static void image_source_of(const struct partial *p, const char *name, struct run_definition *run)
 {
@@ -211,6 +217,12 @@ static void image_source_of(const struct partial *p, const char *name, struct ru
     if (!m->volume[0] || !m->view[0] || strlen(text_of(p, "view")) >= sizeof m->view ||
         !text_is_clean_utf8(m->volume) || !text_is_clean_utf8(m->view))
         tl_usage_error("partial result %s: its volume or view is missing or not a name", name);
+    int camera = strcmp(m->view, "camera") == 0;
+    const char *spec = text_of(p, "camera");
+    if (camera != (spec[0] != '\0') || strlen(spec) >= sizeof m->camera ||
+        !text_is_clean_utf8(spec))
+        tl_usage_error("partial result %s: its camera is missing, out of place or not text", name);
+    snprintf(m->camera, sizeof m->camera, "%s", spec);
     m->density_scale = number_of(p, "density_scale");
     if (!(isfinite(m->density_scale) && m->density_scale > 0.0))
         tl_usage_error("partial result %s: its density_scale is missing or not above 0", name);
@@ -221,7 +233,7 @@ static void image_source_of(const struct partial *p, const char *name, struct ru
                        "of range",
                        name);
     m->majorant_grid = (int)grid;
-    if (m->majorant_grid > 1 && (!e->segments || (!e->unbiased && m->majorant_scale < 1.0)))
+    if (image_segmented(m) && (!e->segments || (!e->unbiased && m->majorant_scale < 1.0)))
         tl_usage_error("partial result %s: %s cannot run on majorant grid %d at majorant scale %s "
                        "(damaged or crafted)",
                        name, e->name, m->majorant_grid, text_number(m->majorant_scale));
@@ -297,7 +309,7 @@ static void read_ray(const struct partial *p, const char *name, const struct run
     const char *fault = NULL;
     if (!profile_knots_in_order(z, knots) || !finite_not_negative(g, knots))
         fault = "knots do not run in order from z 0 to 1 or have a negative or non-finite mu";
-    else if ((segments > 0) != (run->image.majorant_grid > 1))
+    else if ((segments > 0) != image_segmented(&run->image))
         fault = "segments do not match its majorant_grid";
     else if (segments > 0 &&
              (!increasing_span(b, segments + 1) || !boundaries_are_knots(b, segments, z, knots)))
@@ -306,8 +318,9 @@ static void read_ray(const struct partial *p, const char *name, const struct run
              (!finite_not_negative(rate, segments) || !finite_not_negative(control, segments)))
         fault = "segments have a negative or non-finite majorant or control";
     if (!fault) {
-        char ray_name[400];
-        run_ray_name(ray_name, sizeof ray_name, run->image.volume, run->image.view,
+        char ray_name[400], looking[160];
+        run_looking(looking, sizeof looking, run->image.view, run->image.camera);
+        run_ray_name(ray_name, sizeof ray_name, run->image.volume, looking,
                      (ix + 0.5) / run->plane.width, (iy + 0.5) / run->plane.height,
                      run->image.density_scale, run->image.filter);
         profile_from_knots(ray, ray_name, z, g, knots);
@@ -505,6 +518,8 @@ static const char *image_mismatch(const struct partial *p, const struct run_defi
                        run->rays ? "an image" : "a plane");
     if (strcmp(text_of(p, "view"), m->view) != 0)
         return differs("view", text_of(p, "view"), m->view);
+    if (strcmp(text_of(p, "camera"), m->camera) != 0)
+        return differs("camera", text_of(p, "camera"), m->camera);
     if (number_of(p, "width") != run->plane.width || number_of(p, "height") != run->plane.height) {
         char theirs[64], ours[64];
         snprintf(theirs, sizeof theirs, "%.0fx%.0f", number_of(p, "width"), number_of(p, "height"));

@@ -7,19 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-void volume_view_init(struct volume_view *view, const struct volume *v, const char *option,
-                      const char *text)
+/* The support's world box: the box of its index box's eight corners. */
+static void support_box(struct volume_view *view, const struct volume *v)
 {
-    static const char *const names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
-    int found = -1;
-    for (int i = 0; i < 6; i++)
-        if (strcmp(text, names[i]) == 0)
-            found = i;
-    if (found < 0)
-        tl_usage_error("%s '%s': give +x, -x, +y, -y, +z or -z (the world axis looked along)",
-                       option, text_quoted(text));
-    view->axis = found / 2;
-    view->sign = found % 2 ? -1 : 1;
     double lo[3], hi[3];
     volume_support(v, lo, hi);
     for (int a = 0; a < 3; a++) {
@@ -38,8 +28,136 @@ void volume_view_init(struct volume_view *view, const struct volume *v, const ch
     }
 }
 
+void volume_view_init(struct volume_view *view, const struct volume *v, const char *option,
+                      const char *text)
+{
+    static const char *const names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+    int found = -1;
+    for (int i = 0; i < 6; i++)
+        if (strcmp(text, names[i]) == 0)
+            found = i;
+    if (found < 0)
+        tl_usage_error("%s '%s': give +x, -x, +y, -y, +z or -z (the world axis looked along)",
+                       option, text_quoted(text));
+    memset(view, 0, sizeof *view);
+    view->axis = found / 2;
+    view->sign = found % 2 ? -1 : 1;
+    support_box(view, v);
+}
+
+/* Reads "x,y,z" from text up to end (exclusive) into p; 0 where it is not three numbers. */
+static int parse_point(const char *text, const char *end, double p[3])
+{
+    char part[128];
+    size_t length = (size_t)(end - text);
+    if (length >= sizeof part)
+        return 0;
+    memcpy(part, text, length);
+    part[length] = '\0';
+    char *cursor = part;
+    for (int a = 0; a < 3; a++) {
+        char *stop;
+        p[a] = strtod(cursor, &stop);
+        if (stop == cursor || !isfinite(p[a]) || *stop != (a < 2 ? ',' : '\0'))
+            return 0;
+        cursor = stop + 1;
+    }
+    return 1;
+}
+
+static void normalise(double v[3])
+{
+    double length = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int a = 0; a < 3; a++)
+        v[a] /= length;
+}
+
+static void cross(const double a[3], const double b[3], double out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+void volume_view_init_camera(struct volume_view *view, const struct volume *v, const char *option,
+                             const char *text)
+{
+    memset(view, 0, sizeof *view);
+    const char *first = strchr(text, ':'), *second = first ? strchr(first + 1, ':') : NULL;
+    double target[3], fov = NAN;
+    char *stop = NULL;
+    if (second)
+        fov = strtod(second + 1, &stop);
+    if (!second || !parse_point(text, first, view->eye) ||
+        !parse_point(first + 1, second, target) || stop == second + 1 || *stop != '\0')
+        tl_usage_error("%s '%s' must be EYE:TARGET:FOV: the eye and the point it looks at as "
+                       "world x,y,z, and the view's angle in degrees (as 2,0.5,0.5:0.5,0.5,0.5:40)",
+                       option, text_quoted(text));
+    if (!(fov > 0.0 && fov < 180.0))
+        tl_usage_error("%s '%s': the angle %s must lie between 0 and 180 degrees", option,
+                       text_quoted(text), text_number(fov));
+    for (int a = 0; a < 3; a++)
+        view->forward[a] = target[a] - view->eye[a];
+    if (!(fabs(view->forward[0]) + fabs(view->forward[1]) + fabs(view->forward[2]) > 0.0))
+        tl_usage_error("%s '%s': the eye is the point it looks at; give two different points",
+                       option, text_quoted(text));
+    normalise(view->forward);
+    /* World +y is up, unless the camera looks (almost) along y. */
+    double up[3] = {0.0, 1.0, 0.0};
+    if (fabs(view->forward[1]) > 0.999) {
+        up[1] = 0.0;
+        up[2] = 1.0;
+    }
+    cross(view->forward, up, view->right);
+    normalise(view->right);
+    cross(view->right, view->forward, view->up);
+    double spread = tan(0.5 * fov * acos(-1.0) / 180.0);
+    for (int a = 0; a < 3; a++) {
+        view->right[a] *= spread;
+        view->up[a] *= spread;
+    }
+    view->camera = 1;
+    view->axis = -1;
+    support_box(view, v);
+    view->volume = v;
+}
+
+/* The camera's ray through (u, v), cut to its part in the support: t 0 where it enters, 1
+ * where it leaves (a ray that misses the support keeps t 0 to 1 from the eye, where it
+ * meets no density). */
+static struct volume_ray camera_ray(const struct volume_view *view, double u, double v)
+{
+    struct volume_ray ray = {{0, 0, 0}, {0, 0, 0}, 0, INFINITY};
+    for (int a = 0; a < 3; a++) {
+        ray.origin[a] = view->eye[a];
+        ray.direction[a] =
+            view->forward[a] + (2.0 * u - 1.0) * view->right[a] + (1.0 - 2.0 * v) * view->up[a];
+    }
+    double enter, exit;
+    if (!volume_ray_clip(view->volume, &ray, &enter, &exit)) {
+        ray.t1 = 1;
+        return ray;
+    }
+    for (int a = 0; a < 3; a++) {
+        ray.origin[a] += enter * ray.direction[a];
+        ray.direction[a] *= exit - enter;
+    }
+    ray.t1 = 1;
+    return ray;
+}
+
+double volume_view_ray_length(const struct volume_view *view, const struct volume_ray *ray)
+{
+    if (!view->camera)
+        return fabs(ray->direction[view->axis]);
+    const double *d = ray->direction;
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
 struct volume_ray volume_view_ray(const struct volume_view *view, double u, double v)
 {
+    if (view->camera)
+        return camera_ray(view, u, v);
     int a = view->axis, h = (a + 1) % 3, w = (a + 2) % 3;
     struct volume_ray ray = {{0, 0, 0}, {0, 0, 0}, 0, 1};
     ray.origin[h] = view->lo[h] + u * (view->hi[h] - view->lo[h]);
@@ -58,8 +176,8 @@ static int step_knots(const struct cubic_piece *pieces, int count, double length
     double value = count && pieces[0].t0 <= 0 ? length * pieces[0].c[0] : 0;
     z[knots] = 0;
     mu[knots++] = value;
-    for (int i = 0; i <= count; i++) {
-        /* The value from here on: the piece's, or 0 past the last one and in gaps. */
+    for (int i = 0; i <= count && count > 0; i++) {
+        /* The value from here on: the piece's, or 0 past the last one. */
         double at = i < count ? pieces[i].t0 : pieces[count - 1].t1;
         double next = i < count ? length * pieces[i].c[0] : 0;
         if (i == count && !(at < 1))
@@ -84,14 +202,15 @@ int volume_view_profile(const struct volume *v, const struct volume_view *view, 
     double o[3], d[3];
     volume_ray_to_index(v, &ray, o, d);
     int moving = (d[0] != 0) + (d[1] != 0) + (d[2] != 0);
-    if (moving != 1)
-        tl_usage_error("%s: the view's rays do not run along an index axis of the grid (its "
-                       "transform rotates or shears them), so mu along them is cubic between "
-                       "voxel planes and no z,mu profile is exact",
-                       option);
+    if (moving != 1 && v->filter != VOLUME_NEAREST)
+        tl_usage_error("%s: the %s rays do not run along an index axis of the grid (%s), so "
+                       "trilinear mu along them is cubic between voxel planes and no z,mu "
+                       "profile is exact; give --filter nearest (constant in each voxel)",
+                       option, view->camera ? "camera's" : "view's",
+                       view->camera ? "they fan out" : "its transform rotates or shears them");
     struct cubic_piece *pieces;
     int count = volume_ray_pieces(v, &ray, &pieces);
-    double length = fabs(ray.direction[view->axis]);
+    double length = volume_view_ray_length(view, &ray);
     *z = malloc((2 * (size_t)count + 3) * sizeof **z);
     *mu = malloc((2 * (size_t)count + 3) * sizeof **mu);
     if (!*z || !*mu)

@@ -11,24 +11,43 @@
 #include "volume/volume_ray.h"
 
 struct volume_view {
-    int axis, sign;      /* the world axis looked along, +1 or -1 */
+    int axis, sign;      /* the world axis looked along, +1 or -1 (an ortho view) */
     double lo[3], hi[3]; /* the support's world box */
+    /* A pinhole camera (--camera) in place of an ortho view: the eye, and the directions to
+     * the view's centre and to its right and top edges' middles (forward + right points at
+     * the middle of the right edge). */
+    int camera;
+    double eye[3], forward[3], right[3], up[3];
+    const struct volume *volume; /* a camera's, whose support its rays are cut to */
 };
 
 /* "+z" and the others; anything else is a usage error naming option. */
 void volume_view_init(struct volume_view *view, const struct volume *v, const char *option,
                       const char *text);
 
-/* The ray through the view's point (u, v), both in [0, 1]: t in [0, 1] crosses the box. */
+/* A pinhole camera, "EYE:TARGET:FOV": the eye and the point it looks at (world x,y,z each)
+ * and the angle in degrees (0 to 180, open) the view spans across its width and its height
+ * alike, so that, as for the ortho views, (u, v) are fractions of one view whatever the
+ * image's size; up is world +y (+z where the camera looks along y). Anything else is a
+ * usage error naming option. */
+void volume_view_init_camera(struct volume_view *view, const struct volume *v, const char *option,
+                             const char *text);
+
+/* The ray through the view's point (u, v), both in [0, 1]: t in [0, 1] crosses the box, or
+ * for a camera the part of the ray from the eye inside the support (a ray that misses it
+ * meets no density). */
 struct volume_ray volume_view_ray(const struct volume_view *view, double u, double v);
+
+/* The world length of a view's ray over t in [0, 1]: the profile's unit. */
+double volume_view_ray_length(const struct volume_view *view, const struct volume_ray *ray);
 
 /* The ray as a 1D profile on [0, 1]: z = t and mu scaled by the ray's length L, so that
  * every optical depth is kept, as knots (z increasing from 0 to 1) between which it is
- * linear: exact where the ray runs along an index axis of the grid (trilinear
- * interpolation is then linear between voxel-centre planes, and the nearest voxel constant
- * between the voxels' faces, where two knots at one z make each jump); elsewhere the ray is
- * cubic between them and this is a usage error naming option. Returns the knot count; *z
- * and *mu malloc'd. */
+ * linear: for the nearest voxel, constant between the voxels' faces, with two knots at one
+ * z at each jump, along any ray; for trilinear interpolation, exact where the ray runs
+ * along an index axis of the grid (it is then linear between voxel-centre planes);
+ * elsewhere it is cubic between them and this is a usage error naming option. Returns the
+ * knot count; *z and *mu malloc'd. */
 int volume_view_profile(const struct volume *v, const struct volume_view *view, double u, double vv,
                         const char *option, double **z, double **mu);
 
