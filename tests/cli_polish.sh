@@ -39,7 +39,7 @@ tail -n 1 "$WORK/err" | grep -q "wrote a.csv, a.exr$" && pass || fail "closing l
 "$TRACKLAB" render -v --profile bump --size 8x8 --samples 4096 --batch 1 --csv a.csv 2>"$WORK/err"
 if grep -q "kernel for 64 configurations: rrt" "$WORK/err" &&
     [ "$(grep -c "^tracklab: round [0-9]*: samples" "$WORK/err")" -eq 4 ] &&
-    grep -q "^tracklab: time: .* s in all; kernels .* s, outside them .* s (.*%): closed forms .* s, planning .* s, kernel builds .* s, writing .* s, the rest .* s$" "$WORK/err"; then
+    grep -q "^tracklab: time: .* s in all; kernels .* s, outside them .* s (.*%): medium .* s, devices .* s, closed forms .* s, planning .* s, kernel builds .* s, writing .* s, the rest .* s$" "$WORK/err"; then
     pass
 else
     fail "-v printed: $(cat "$WORK/err")"

@@ -60,7 +60,8 @@ int command_render(int argc, char **argv)
         run_request_resume(&request, &args, args.value[OPT_RESUME]);
     else
         run_request_build(&request, &args, &defaults);
-    struct render_job job = {.request = &request};
+    struct render_job job = {
+        .request = &request, .started = start, .medium_seconds = monotonic_seconds() - start};
     job.outputs =
         (struct render_outputs){args.value[OPT_EXR], args.value[OPT_CSV], args.value[OPT_PNG],
                                 args.value[OPT_PARTIAL], args.value[OPT_JSON]};
@@ -86,7 +87,9 @@ int command_render(int argc, char **argv)
     render_job_plan(&job);
 
     struct cl_target targets[MAX_DEVICES];
+    double devices_start = monotonic_seconds();
     int count = cl_choose_devices(request.device_spec, targets, MAX_DEVICES);
+    job.device_seconds = monotonic_seconds() - devices_start;
     if (dry_run) {
         render_job_dry_run(&job, targets, count);
         outputs_discard();

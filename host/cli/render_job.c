@@ -273,7 +273,7 @@ void render_job_dry_run(const struct render_job *job, const struct cl_target *ta
 /* Where a render's wall time went, for -v: what runs outside the kernels is what a faster
  * kernel cannot win back. */
 struct time_split {
-    double start, builds, writing;
+    double start, medium, devices, builds, writing;
 };
 
 static void report_time_split(const struct time_split *s, const struct run_setup *setup,
@@ -281,14 +281,15 @@ static void report_time_split(const struct time_split *s, const struct run_setup
 {
     double total = monotonic_seconds() - s->start;
     double outside = total - kernels;
-    double rest =
-        outside - setup->closed_form_seconds - setup->planning_seconds - s->builds - s->writing;
+    double rest = outside - s->medium - s->devices - setup->closed_form_seconds -
+                  setup->planning_seconds - s->builds - s->writing;
     fprintf(stderr,
             "tracklab: time: %.2f s in all; kernels %.2f s, outside them %.2f s (%.0f%%): "
-            "closed forms %.2f s, planning %.2f s, kernel builds %.2f s, writing %.2f s, the "
-            "rest %.2f s\n",
-            total, kernels, outside, total > 0.0 ? 100.0 * outside / total : 0.0,
-            setup->closed_form_seconds, setup->planning_seconds, s->builds, s->writing, rest);
+            "medium %.2f s, devices %.2f s, closed forms %.2f s, planning %.2f s, kernel "
+            "builds %.2f s, writing %.2f s, the rest %.2f s\n",
+            total, kernels, outside, total > 0.0 ? 100.0 * outside / total : 0.0, s->medium,
+            s->devices, setup->closed_form_seconds, setup->planning_seconds, s->builds, s->writing,
+            rest);
 }
 
 void render_job_run(const struct render_job *job, const struct cl_target *targets, int count,
@@ -303,7 +304,9 @@ void render_job_run(const struct render_job *job, const struct cl_target *target
         cl_check_variant_request(&targets[i], &request->variant);
         device_runner_check_grid(&targets[i], run);
     }
-    struct time_split split = {.start = monotonic_seconds()};
+    struct time_split split = {.start = job->started > 0.0 ? job->started : monotonic_seconds(),
+                               .medium = job->medium_seconds,
+                               .devices = job->device_seconds};
     struct run_setup setup;
     run_setup_build(&setup, run, has_fp64);
     if (!request->quiet && !job->quiet_devices)

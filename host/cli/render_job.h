@@ -21,6 +21,9 @@ struct render_job {
     int snapshot_count;
     const char *label; /* for progress lines */
     int quiet_devices; /* do not name the devices (figure names them once) */
+    /* -v's time split from the command's start (0: from the run's): the medium (the
+     * profile, or a volume's rays) and the devices' set-up before the run. */
+    double started, medium_seconds, device_seconds;
 };
 
 struct render_summary {

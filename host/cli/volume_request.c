@@ -277,14 +277,30 @@ void volume_request_profile(const struct parsed_args *args, struct profile *prof
     ray_profile(args, &volume, &view, u, w, profile);
 }
 
-/* The view's rays through the pixel centres of a width x height image, row by row. */
-static void image_rays(const struct parsed_args *args, const struct volume *volume,
-                       const struct volume_view *view, int width, int height, struct profile *rays)
+/* The view's rays through the pixel centres of a width x height image, row by row. With
+ * keep_grids 0 each ray's quadrature grid is freed once it is measured, and built again
+ * only where a closed form reads it (core/profile_grid.h), so that an image holds its knots
+ * (the grids of a 64x64 image took 800 MB). */
+static void image_ray(const struct parsed_args *args, const struct volume *volume,
+                      const struct volume_view *view, int width, int height, struct profile *rays,
+                      int keep_grids, int i)
 {
-    for (int iy = 0; iy < height; iy++)
-        for (int ix = 0; ix < width; ix++)
-            ray_profile(args, volume, view, (ix + 0.5) / width, (iy + 0.5) / height,
-                        &rays[iy * width + ix]);
+    ray_profile(args, volume, view, (i % width + 0.5) / width, (i / width + 0.5) / height,
+                &rays[i]);
+    rays[i].grid_on_demand = !keep_grids;
+    profile_grid_drop(&rays[i]);
+}
+
+static void image_rays(const struct parsed_args *args, const struct volume *volume,
+                       const struct volume_view *view, int width, int height, struct profile *rays,
+                       int keep_grids)
+{
+    /* The first alone: a view's refusal (the same for every ray) comes from this thread,
+     * and the quadrature rule every ray shares is set up once. */
+    image_ray(args, volume, view, width, height, rays, keep_grids, 0);
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int i = 1; i < width * height; i++)
+        image_ray(args, volume, view, width, height, rays, keep_grids, i);
 }
 
 static struct profile *allocate_rays(int width, int height)
@@ -303,7 +319,7 @@ int volume_request_image(const struct parsed_args *args, int width, int height,
     double u, w;
     open_view(args, &volume, &view, &u, &w);
     *profiles = allocate_rays(width, height);
-    image_rays(args, &volume, &view, width, height, *profiles);
+    image_rays(args, &volume, &view, width, height, *profiles, 1);
     int count = 0;
     double deepest = 0.0;
     *empty = 0;
@@ -472,11 +488,12 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
     m->rays = allocate_rays(width, height);
     struct majorant_grid grid;
     majorant_grid_build(&grid, &volume, m->majorant_cells);
-    image_rays(args, &volume, &view, width, height, m->rays);
+    image_rays(args, &volume, &view, width, height, m->rays, 0);
     /* A camera's rays differ in length, so even one cell gives each its own majorant: as
      * a segment, in its own units. */
     m->segmented = m->majorant_cells > 1 || view.camera;
     if (m->segmented) {
+#pragma omp parallel for schedule(dynamic, 16)
         for (int i = 0; i < m->count; i++) {
             struct profile plain = m->rays[i];
             double *cells, u = (i % width + 0.5) / width, w = (i / width + 0.5) / height;
@@ -484,6 +501,8 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
             segment_ray(&volume, &view, &grid, &plain, u, w, &m->rays[i], &cells);
             set_segment_constants(&m->rays[i], cells, volume_view_ray_length(&view, &line), kind,
                                   m->majorant_scale);
+            m->rays[i].grid_on_demand = 1; /* measured, as in image_rays */
+            profile_grid_drop(&m->rays[i]);
             free(cells);
             profile_free(&plain);
         }
@@ -499,7 +518,7 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
     majorant_grid_free(&grid);
     m->densest = -1;
     for (int i = 0; i < m->count; i++) {
-        const struct profile *p = &m->rays[i];
+        struct profile *p = &m->rays[i];
         m->empty += !(p->mu_max > 0.0);
         if (p->depth > 0.0 && (m->densest < 0 || p->depth > m->rays[m->densest].depth))
             m->densest = i;

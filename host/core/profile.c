@@ -102,7 +102,7 @@ static double shape_unit(double shape_max)
  * exact per knot interval for tables (the integrands are polynomials of degree <= 4 there). */
 static void measure_shape(struct profile *p)
 {
-    const struct profile_grid *grid = &p->grid;
+    const struct profile_grid *grid = profile_grid_of(p);
     double unit = p->shape_unit, depth = 0.0;
     for (int k = 0; k < grid->node_count; k++)
         depth += grid->weight[k] * (grid->g[k] / unit);

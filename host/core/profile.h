@@ -38,7 +38,8 @@ struct profile {
      * shape's maximum, so that they stay in the double range whatever the file's units
      * (knots of 1e200 have a fourth moment of 1e800); unit_scale = scale * shape_unit. */
     double shape_depth, shape_central[5], shape_min, shape_max, shape_unit, unit_scale;
-    struct profile_grid grid;
+    struct profile_grid grid; /* read through profile_grid_of */
+    int grid_on_demand;       /* 1: profile_grid_drop frees it, profile_grid_of rebuilds it */
 
     /* Majorant segments (a majorant grid's cells along a volume ray; core/segments.h), or
      * none (segment_count 0): segment i is [segment_z[i], segment_z[i + 1]) with majorant

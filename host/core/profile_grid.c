@@ -43,8 +43,19 @@ static void allocate_nodes(struct profile_grid *grid)
         tl_runtime_error("out of memory for the profile's quadrature");
 }
 
-/* The Gauss-Legendre nodes of one panel between the grid's edges, with g at each. */
-static void fill_panel(const struct profile *p, struct profile_grid *grid, int panel)
+/* g at z of a table inside its knot interval [z_k, z_k+1], as profile_shape computes it
+ * there without its search; at either end (or outside, or unknown: k < 0) profile_shape. */
+static double shape_in(const struct profile *p, int k, double z)
+{
+    if (k < 0 || !(z > p->knot_z[k] && z < p->knot_z[k + 1]))
+        return profile_shape(p, z);
+    double t = (z - p->knot_z[k]) / (p->knot_z[k + 1] - p->knot_z[k]);
+    return p->knot_g[k] + t * (p->knot_g[k + 1] - p->knot_g[k]);
+}
+
+/* The Gauss-Legendre nodes of one panel between the grid's edges, with g at each; knot: a
+ * table's interval that holds the panel, or -1. */
+static void fill_panel(const struct profile *p, struct profile_grid *grid, int panel, int knot)
 {
     struct gauss_rule r = rule();
     double a = grid->edges[panel], b = grid->edges[panel + 1];
@@ -53,15 +64,21 @@ static void fill_panel(const struct profile *p, struct profile_grid *grid, int p
         int k = panel * GRID_POINTS + i;
         grid->z[k] = mid + half * r.node[i];
         grid->weight[k] = half * r.weight[i];
-        grid->g[k] = profile_shape(p, grid->z[k]);
+        grid->g[k] = shape_in(p, knot, grid->z[k]);
     }
 }
 
+/* Every panel's nodes; a table's panels in order through its knot intervals (each panel
+ * lies in one: their edges hold every knot), past a jump's empty interval. */
 static void fill_nodes(const struct profile *p, struct profile_grid *grid)
 {
     allocate_nodes(grid);
-    for (int panel = 0; panel < grid->panel_count; panel++)
-        fill_panel(p, grid, panel);
+    int table = p->kind == TL_PROFILE_TABLE, knot = table ? 0 : -1;
+    for (int panel = 0; panel < grid->panel_count; panel++) {
+        while (table && knot + 2 < p->knot_count && p->knot_z[knot + 1] <= grid->edges[panel])
+            knot++;
+        fill_panel(p, grid, panel, knot);
+    }
 }
 
 /* g just before z: at a table's jump (two knots at z) the first knot's value, elsewhere
@@ -134,6 +151,18 @@ void profile_grid_build(struct profile *p)
     free(squares);
 }
 
+const struct profile_grid *profile_grid_of(const struct profile *p)
+{
+    if (!p->grid.edges) /* dropped: a ray is one configuration's, worked on by one thread */
+        profile_grid_build((struct profile *)p);
+    return &p->grid;
+}
+
+void profile_grid_drop(const struct profile *p)
+{
+    if (p->grid_on_demand)
+        profile_grid_free(&((struct profile *)p)->grid);
+}
 void profile_grid_free(struct profile_grid *grid)
 {
     free(grid->edges);
@@ -183,7 +212,7 @@ static int compare_doubles(const void *x, const void *y)
 static int panel_crossings(const struct profile *p, int panel, const double *breaks,
                            int break_count, double *at)
 {
-    const struct profile_grid *grid = &p->grid;
+    const struct profile_grid *grid = profile_grid_of(p);
     int inside = 0; /* a break within the panel's range of mu: most panels have none */
     for (int b = 0; b < break_count; b++)
         inside |= breaks[b] >= p->scale * grid->g_low[panel] &&
@@ -211,7 +240,7 @@ static int panel_crossings(const struct profile *p, int panel, const double *bre
 double profile_integrate(const struct profile *p, mu_function f, const void *data,
                          const double *breaks, int break_count)
 {
-    const struct profile_grid *grid = &p->grid;
+    const struct profile_grid *grid = profile_grid_of(p);
     double total = 0.0;
     for (int panel = 0; panel < grid->panel_count; panel++) {
         double at[MAX_BREAK_SPLITS];
@@ -239,7 +268,7 @@ double profile_integrate(const struct profile *p, mu_function f, const void *dat
 static void split_grid(const struct profile *p, const double *breaks, int break_count,
                        int per_segment, struct profile_grid *out)
 {
-    const struct profile_grid *grid = &p->grid;
+    const struct profile_grid *grid = profile_grid_of(p);
     memset(out, 0, sizeof *out);
     /* Room for a few crossings, grown where there are more: an allocation for the most a
      * grid could have would be mapped and unmapped afresh for every configuration. */
@@ -277,7 +306,7 @@ static void split_grid(const struct profile *p, const double *breaks, int break_
     allocate_nodes(out);
     for (int panel = 0; panel < out->panel_count; panel++) {
         if (source[panel] < 0) {
-            fill_panel(p, out, panel);
+            fill_panel(p, out, panel, -1);
             continue;
         }
         /* An unsplit panel: the grid's own nodes. */
@@ -336,7 +365,7 @@ static const double (*integration_matrix(void))[GRID_POINTS]
 
 double profile_running_integral(const struct profile *p, const double *values, double *running)
 {
-    return running_on_grid(&p->grid, values, running);
+    return running_on_grid(profile_grid_of(p), values, running);
 }
 
 static double running_on_grid(const struct profile_grid *grid, const double *values,
@@ -362,7 +391,7 @@ static double running_on_grid(const struct profile_grid *grid, const double *val
 int profile_range_nodes(const struct profile *p, double a, double b, double *mu, double *weight,
                         int capacity)
 {
-    const struct profile_grid *grid = &p->grid;
+    const struct profile_grid *grid = profile_grid_of(p);
     struct gauss_rule r = rule();
     /* The first panel whose right edge lies past a. */
     int lo = 0, hi = grid->panel_count - 1;

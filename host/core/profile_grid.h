@@ -26,6 +26,14 @@ struct profile_grid {
 void profile_grid_build(struct profile *profile);
 void profile_grid_free(struct profile_grid *grid);
 
+/* The profile's grid, which the closed forms read through this: built again, the same to the
+ * bit, where profile_grid_drop freed it. An image's rays keep theirs only while a
+ * configuration is worked on (some 190 KB each: a 64x64 image's took 800 MB); a ray is one
+ * configuration's, so one thread builds it. */
+const struct profile_grid *profile_grid_of(const struct profile *profile);
+/* Frees the grid of a profile marked grid_on_demand (an image's ray, once measured). */
+void profile_grid_drop(const struct profile *profile);
+
 /* int_0^1 f(mu(z)) dz of the scaled profile. f may have kinks where mu crosses one of the
  * break values (min(mu, b), |mu - b|): panels that cross one are split there, so the rule
  * stays exact to rounding. */

@@ -150,10 +150,12 @@ static void closed_forms_of(const struct run_setup *s, struct config_setup *c, i
     if (e->reference && closed_forms)
         e->reference(&c->context, c->params, run->sampling, ref);
     ref->relsd_variance = relsd_from_log_kurtosis(ref->log_kurtosis, (double)run->samples);
+    profile_grid_drop(c->context.profile); /* an image's ray: built again only where used */
 }
 
 /* Everything else but the Poisson tables, which are shared and so built in order afterwards:
  * the kernel's parameters, the shift (from the closed-form mean) and the precision. */
+/* It reads the profile's knots and measures, never its grid. */
 static const char *setup_config(const struct run_setup *s, struct config_setup *c,
                                 const char *const run_limit[2], int device_has_fp64)
 {
@@ -213,6 +215,7 @@ static double check_work(struct run_setup *s, int closed_forms)
         double work = closed_forms && e->reference && e->closed_form_work
                           ? e->closed_form_work(&c->context, c->params, run->sampling)
                           : 0.0;
+        profile_grid_drop(c->context.profile);
         if (!(work <= ESTIMATOR_MAX_CLOSED_FORM_WORK)) {
 #pragma omp critical
             if (costly < 0 || i < costly) {

@@ -25,7 +25,7 @@ int segment_at(const struct profile *p, double z, int s)
 /* The mean of mu and the survival integral of each segment, then its central moments. */
 static void measure_moments(struct profile *p)
 {
-    const struct profile_grid *g = &p->grid;
+    const struct profile_grid *g = profile_grid_of(p);
     for (int k = 0, s = 0; k < g->node_count; k++) {
         s = segment_at(p, g->z[k], s);
         double *st = stats_of(p, s);

@@ -330,6 +330,8 @@ static void read_ray(const struct partial *p, const char *name, const struct run
          * to bound mu, as --majorant-scale 1 or more makes them. */
         if (segments > 0 && !run->estimator->unbiased && !segments_bound(ray))
             fault = "segments have majorants below mu, which no majorant grid makes";
+        ray->grid_on_demand = 1; /* measured; built again where a closed form reads it */
+        profile_grid_drop(ray);
     }
     if (fault)
         tl_usage_error("partial result %s: the ray of pixel (%d, %d): its %s (damaged or "

@@ -145,7 +145,7 @@ static void next_flight_walk_to(const struct profile *p, struct next_flight_walk
 static struct next_flight_node next_flight_node(const struct profile *p, int k, double mubar,
                                                 double mu_c, struct next_flight_walk *w)
 {
-    const struct profile_grid *g = &p->grid;
+    const struct profile_grid *g = profile_grid_of(p);
     double z = g->z[k], s = p->scale, su = p->unit_scale;
     if (!p->segment_count) {
         double r2_before =
@@ -191,7 +191,7 @@ static int next_flight_direct(const struct profile *p, double mubar, double mu_c
  * majorant 0, where a bounding majorant leaves mu = mu_c = 0, adds nothing). */
 static double next_flight_log_relative_variance(const struct profile *p, double mubar, double mu_c)
 {
-    const struct profile_grid *grid = &p->grid;
+    const struct profile_grid *grid = profile_grid_of(p);
     double total_r = p->depth - mu_c; /* with segments mu_c is the controls' depth */
     int direct = next_flight_direct(p, mubar, mu_c);
     struct next_flight_walk walk = {0};
