@@ -99,7 +99,7 @@ for bad in "--camera 1,2:0,0,0:30|--camera '1,2:0,0,0:30' must be EYE:TARGET:FOV
     "--camera 2,0.5,0.5:0.5,0.5,0.5:180|the angle 180 must lie between 0 and 180 degrees" \
     "--camera 1,1,1:1,1,1:30|the eye is the point it looks at" \
     "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --view +x|--camera and --view both choose the view" \
-    "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --filter trilinear|trilinear mu along them is cubic"; do
+    "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --filter trilinear|--camera needs --filter nearest"; do
     # shellcheck disable=SC2086 # the options' words
     expect_status 2 "${bad#*|}" -- render --volume cloud --size 4x4 ${bad%%|*} --csv x.csv
 done

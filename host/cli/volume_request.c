@@ -99,9 +99,13 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
     volume->filter = (enum volume_filter)volume_request_filter(args);
     if (args->value[OPT_CAMERA] && args->value[OPT_VIEW])
         tl_usage_error("--camera and --view both choose the view: give one of them");
-    if (args->value[OPT_CAMERA])
+    if (args->value[OPT_CAMERA]) {
         volume_view_init_camera(view, volume, "--camera", args->value[OPT_CAMERA]);
-    else
+        if (volume->filter != VOLUME_NEAREST)
+            tl_usage_error("--camera needs --filter nearest: along a camera's fanning rays "
+                           "trilinear mu is cubic between voxel planes, which no z,mu table "
+                           "holds exactly");
+    } else
         volume_view_init(view, volume, "--view", view_text);
 }
 
@@ -128,8 +132,7 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
                         const struct volume_view *view, double u, double w, struct profile *profile)
 {
     double *z, *mu;
-    int knots =
-        volume_view_profile(volume, view, u, w, view->camera ? "--camera" : "--view", &z, &mu);
+    int knots = volume_view_profile(volume, view, u, w, "--view", &z, &mu);
     char name[400], looking[160];
     volume_request_looking(args, looking, sizeof looking);
     run_ray_name(name, sizeof name, args->value[OPT_VOLUME], looking, u, w, volume->density_scale,

@@ -163,6 +163,7 @@ void profile_grid_drop(const struct profile *p)
     if (p->grid_on_demand)
         profile_grid_free(&((struct profile *)p)->grid);
 }
+
 void profile_grid_free(struct profile_grid *grid)
 {
     free(grid->edges);

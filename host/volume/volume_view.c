@@ -203,11 +203,11 @@ int volume_view_profile(const struct volume *v, const struct volume_view *view, 
     volume_ray_to_index(v, &ray, o, d);
     int moving = (d[0] != 0) + (d[1] != 0) + (d[2] != 0);
     if (moving != 1 && v->filter != VOLUME_NEAREST)
-        tl_usage_error("%s: the %s rays do not run along an index axis of the grid (%s), so "
-                       "trilinear mu along them is cubic between voxel planes and no z,mu "
-                       "profile is exact; give --filter nearest (constant in each voxel)",
-                       option, view->camera ? "camera's" : "view's",
-                       view->camera ? "they fan out" : "its transform rotates or shears them");
+        tl_usage_error("%s: the view's rays do not run along an index axis of the grid (its "
+                       "transform rotates or shears them), so trilinear mu along them is cubic "
+                       "between voxel planes and no z,mu profile is exact; give --filter "
+                       "nearest (constant in each voxel)",
+                       option);
     struct cubic_piece *pieces;
     int count = volume_ray_pieces(v, &ray, &pieces);
     double length = volume_view_ray_length(view, &ray);
