@@ -95,20 +95,17 @@ for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
         fail "$estimator through the camera: $(tail -n 3 check.log 2>/dev/null)"
     fi
 done
-for bad in "--camera 1,2:0,0,0:30|--camera '1,2:0,0,0:30' must be EYE:TARGET:FOV" \
-    "--camera 2,0.5,0.5:0.5,0.5,0.5:180|the angle 180 must lie between 0 and 180 degrees" \
-    "--camera 1,1,1:1,1,1:30|the eye is the point it looks at" \
-    "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --view +x|--camera and --view both choose the view" \
-    "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --filter trilinear|--camera needs --filter nearest"; do
-    # shellcheck disable=SC2086 # the options' words
-    expect_status 2 "${bad#*|}" -- render --volume cloud --size 4x4 ${bad%%|*} --csv x.csv
-done
 expect_status 2 "--camera is an option of a volume's medium: give --volume" -- \
     render --profile bump --camera 2,0.5,0.5:0.5,0.5,0.5:30 --csv x.csv
 expect_status 2 "--camera is not an option of 'tracklab advise'" -- \
     advise --volume cloud --camera 2,0.5,0.5:0.5,0.5,0.5:30
 
-for bad in "--majorant-grid 1000|give 1 to 65 cells per axis" \
+for bad in "--camera 1,2:0,0,0:30|--camera '1,2:0,0,0:30' must be EYE:TARGET:FOV" \
+    "--camera 2,0.5,0.5:0.5,0.5,0.5:180|the angle 180 must lie between 0 and 180 degrees" \
+    "--camera 1,1,1:1,1,1:30|the eye is the point it looks at" \
+    "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --view +x|--camera and --view both choose the view" \
+    "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --filter trilinear|--camera needs --filter nearest" \
+    "--majorant-grid 1000|give 1 to 65 cells per axis" \
     "--majorant-grid 4 --estimator delta --majorant-scale 0.5|needs majorants that bound mu" \
     "--control mean --estimator delta|delta takes no control (mu_c): drop --control" \
     "--majorant-grid 0|--majorant-grid" \

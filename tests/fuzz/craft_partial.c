@@ -87,6 +87,7 @@ static void image_classes(const struct tlp *seed)
     member(seed, "image_ray_values_more", "ray_values", "3000", "length does not match");
     member(seed, "image_medium_plane", "medium", "\"plane\"", "version 2 but its medium");
     member(seed, "image_no_view", "view", "\"\"", "its volume or view is missing");
+    member(seed, "image_camera_missing", "view", "\"camera\"", "its camera is missing");
     member(seed, "image_axes", "y_lo", "0", "axes are not an image's");
     member(seed, "image_other_profile", "profile_hash", "\"0000000000000000\"",
            "its profile_hash 0000000000000000 is not its profile's");
