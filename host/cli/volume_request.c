@@ -521,7 +521,7 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
     majorant_grid_free(&grid);
     m->densest = -1;
     for (int i = 0; i < m->count; i++) {
-        struct profile *p = &m->rays[i];
+        const struct profile *p = &m->rays[i];
         m->empty += !(p->mu_max > 0.0);
         if (p->depth > 0.0 && (m->densest < 0 || p->depth > m->rays[m->densest].depth))
             m->densest = i;
