@@ -209,4 +209,11 @@ for e in json.load(open(sys.argv[1]))["estimators"]:
     then pass; else fail "S of the estimators without a majorant, grid $grid: $(cat err.txt)"; fi
 done
 
+# The nearest-voxel filter reaches advise's rays: the advice is for the step function's ray.
+"$TRACKLAB" advise -q --volume cloud --filter nearest --ray 0.4,0.6 "${model[@]}" --json nearest.json &&
+    python3 -c 'import json, math, sys
+d = json.load(open(sys.argv[1]))
+assert d["profile"].endswith(" filter nearest"), d["profile"]
+assert all(math.isfinite(e["efficiency"]) for e in d["estimators"]), d' nearest.json &&
+    pass || fail "advise with --filter nearest: $(head -c 400 nearest.json)"
 finish
