@@ -87,10 +87,36 @@ for g, t in zip(grid, table):
     assert abs(z) <= 4.5, (g["ix"], g["iy"], g["mean"], t["mean"], z)
 assert run > 20, run' grid.csv table.csv && pass || fail "grid and table lookups' means differ"
 
+# Parts: an image and a ray with grid lookups, split by tiles and sample ranges into partial
+# results and merged, give the one-piece rows and say "lookup: grid"; parts of the other
+# lookup are refused, and a resume of grid lookups (which would read the volume again).
+for medium in "--volume cloud --density-scale 3 --size 6x4 --majorant-grid 4" \
+    "--volume cloud --ray 0.4,0.6 --size 6x4"; do
+    # shellcheck disable=SC2086 # the medium's words
+    "$TRACKLAB" render -q --lookup grid $medium --samples 3000 --seed 4 --csv one.csv ||
+        fail "grid lookups in one piece: $medium"
+    # shellcheck disable=SC2086 # the medium's words
+    render_parts "0:6,0:2 0:6,2:4" "0:2048 2048:3000" render -q --lookup grid $medium \
+        --samples 3000 --seed 4
+    if "$TRACKLAB" merge -q "${parts[@]}" --csv merged.csv &&
+        cmp -s <(csv_rows one.csv) <(csv_rows merged.csv) &&
+        [ "$(csv_meta merged.csv lookup)" = grid ]; then
+        pass
+    else
+        fail "grid lookups' parts merged differ from the one piece: $medium"
+    fi
+    # shellcheck disable=SC2086 # the medium's words
+    "$TRACKLAB" render -q $medium --samples 3000 --seed 4 --tile 0:6,2:4 --sample-range 0:2048 \
+        --partial "$WORK/table.tlp" || fail "a table lookups' part"
+    expect_status 2 "does not belong with ${parts[0]}: another lookup (table, not grid)" -- \
+        merge "${parts[0]}" "${parts[1]}" "$WORK/table.tlp" "${parts[3]}" --csv x.csv
+    expect_status 2 "holds grid lookups, which a resume cannot continue yet" -- \
+        render --resume "${parts[0]}" --csv x.csv
+done
+
 # Bad input: a grid beyond the device's largest allocation dense and as bricks, the
-# option without a volume, an unknown word, partial results (which do not record the lookup)
-# and --resume (which takes the run from its file, or with --volume continues a part whose
-# lookups it does not record).
+# option without a volume, an unknown word, checkpoints and --resume (which takes the run
+# from its file, or with --volume continues a part of table lookups).
 TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 "the volume's 64x64x64 voxels need 1203084 bytes \
 on the device dense and 646020 as 8^3 bricks, beyond the largest allocation" \
     -- render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
@@ -108,10 +134,8 @@ expect_status 2 "--lookup is an option of a volume's medium: give --volume" -- \
     render --profile bump --lookup grid --csv x.csv
 expect_status 2 "--lookup 'trilinear' must be one of table, grid" -- \
     render --volume cloud --lookup trilinear --csv x.csv
-expect_status 2 "--checkpoint is not available with --lookup grid yet" -- \
+expect_status 2 "--checkpoint is not available with --lookup grid yet (a resume would read" -- \
     render --volume cloud --ray 0.5,0.5 --lookup grid --checkpoint c.tlp --csv x.csv
-expect_status 2 "--partial is not available with --lookup grid yet" -- \
-    render --volume cloud --ray 0.5,0.5 --lookup grid --partial p.tlp
 expect_status 2 "takes the run from the file: drop --lookup" -- \
     render --resume "$WORK/none.tlp" --lookup grid --csv x.csv
 # With --volume a resume builds the run from the options: a part of table lookups would go

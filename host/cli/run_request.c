@@ -398,17 +398,20 @@ static void set_kernel_requests(struct run_request *r, const struct parsed_args 
 static void set_lookup(struct run_request *r, const struct parsed_args *args)
 {
     static const char *const lookups[] = {"table", "grid", NULL};
-    static const int unrecorded[] = {OPT_PARTIAL, OPT_CHECKPOINT, OPT_SNAPSHOTS, OPT_RESUME};
+    static const int resuming[] = {OPT_CHECKPOINT, OPT_RESUME};
     if (!args->value[OPT_LOOKUP] || parse_choice("--lookup", args->value[OPT_LOOKUP], lookups) == 0)
         return;
-    /* A partial result does not record the lookup, so a resume or merge would mix them. */
-    for (size_t i = 0; i < sizeof unrecorded / sizeof unrecorded[0]; i++)
-        if (args->value[unrecorded[i]])
-            tl_usage_error("%s is not available with --lookup grid yet (partial results do not "
-                           "record the lookup): drop it, or give --lookup table",
-                           option_name(unrecorded[i]));
+    /* Partial results record the lookup (merge keeps them apart), but hold no voxels: a
+     * resume would have to read the volume again and check it against the rays. */
+    for (size_t i = 0; i < sizeof resuming / sizeof resuming[0]; i++)
+        if (args->value[resuming[i]])
+            tl_usage_error("%s is not available with --lookup grid yet (a resume would read the "
+                           "volume again): render --sample-range parts with --partial and merge "
+                           "them, or give --lookup table",
+                           option_name(resuming[i]));
     r->grid = volume_request_grid(args, &r->run.grid_values);
     r->run.grid = r->grid;
+    r->run.grid_lookup = 1;
     r->run.grid_brick_values = grid_brick_values(r->grid, &r->run.grid_brick_count);
 }
 
@@ -505,6 +508,11 @@ void run_request_resume(struct run_request *r, const struct parsed_args *args, c
     struct run_definition *run = &r->run;
     partial_run_definition(&p, path, run);
     partial_free(&p);
+    if (run->grid_lookup)
+        tl_usage_error("--resume %s holds grid lookups, which a resume cannot continue yet (it "
+                       "would read the volume again): render the rest as another --sample-range "
+                       "part and merge them",
+                       text_quoted(path));
     /* An image run's rays, those of its tile, are the request's to free. */
     r->image.rays = run->rays;
     r->image.count = run->rays ? plane_size(&run->plane) : 0;

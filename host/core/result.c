@@ -221,7 +221,7 @@ void result_init(struct result *r, const struct run_definition *run, const struc
     metadata_text(md, "estimator", "%s", e->name);
     metadata_integer(md, "unbiased", e->unbiased);
     metadata_text(md, "sampling", "%s", estimator_sampling_name(e, run->sampling));
-    if (run->grid) /* only then: table lookups' outputs stay as they were */
+    if (run->grid_lookup) /* only then: table lookups' outputs stay as they were */
         metadata_text(md, "lookup", "grid");
     add_profile(md, run);
     add_axes(md, run);

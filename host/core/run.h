@@ -50,6 +50,9 @@ struct run_definition {
      * the knots either way. */
     const float *grid;
     size_t grid_values;
+    /* The run's lookups are grid lookups: set with grid, and in a run read back from grid
+     * lookups' partial results, which hold no voxels (merge runs no kernel; resume refuses). */
+    int grid_lookup;
     /* Its bricked layout (host/cl/grid_bricks.h), counted once: floats and bricks. */
     size_t grid_brick_values, grid_brick_count;
     char image_choice[128];      /* how its mubar and mu_c were chosen: "majorant grid 1, ..." */

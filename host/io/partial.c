@@ -138,6 +138,8 @@ static void write_header(FILE *f, const struct run_definition *run, const struct
     json_string(&w, "estimator", e->name);
     json_integer(&w, "estimator_id", estimator_id(e));
     json_string(&w, "sampling", estimator_sampling_name(e, run->sampling));
+    if (run->grid_lookup) /* table lookups, the default, as before the lookup was recorded */
+        json_string(&w, "lookup", "grid");
     json_integer(&w, "stream", run->stream);
     json_integer(&w, "seed", run->seed);
     json_string(&w, "profile", p->name);

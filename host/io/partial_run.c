@@ -425,6 +425,11 @@ void partial_run_definition(const struct partial *p, const char *path, struct ru
     if (run->sampling > TL_SAMPLING_OWN)
         tl_usage_error("partial result %s: sampling '%s' is not one of %s's", name,
                        text_quoted(text_of(p, "sampling")), e->name);
+    const char *lookup = text_of(p, "lookup"); /* absent: table lookups */
+    if (lookup[0] && strcmp(lookup, "grid") != 0)
+        tl_usage_error("partial result %s: its lookup '%s' is not grid (or absent, for table)",
+                       name, text_quoted(lookup));
+    run->grid_lookup = lookup[0] != '\0';
     if (!is_whole(number_of(p, "seed"), 0, UINT32_MAX) ||
         !is_whole(number_of(p, "stream"), 0, UINT32_MAX))
         tl_usage_error("partial result %s: its seed or random stream is not a 32-bit count", name);
@@ -560,6 +565,9 @@ const char *partial_mismatch(const struct partial *p, const struct run_definitio
     if (strcmp(text_of(p, "sampling"), estimator_sampling_name(e, run->sampling)) != 0)
         return differs("sampling", text_of(p, "sampling"),
                        estimator_sampling_name(e, run->sampling));
+    const char *lookup = text_of(p, "lookup")[0] ? text_of(p, "lookup") : "table";
+    if (strcmp(lookup, run->grid_lookup ? "grid" : "table") != 0)
+        return differs("lookup", lookup, run->grid_lookup ? "grid" : "table");
     if (number_of(p, "seed") != run->seed)
         return differs_number("seed", number_of(p, "seed"), run->seed);
     if (number_of(p, "stream") != run->stream)
