@@ -677,8 +677,7 @@ static void take_image(struct parsed_args *args, struct image *im, const struct 
     im->transmittance = total / (im->width * im->height);
     snprintf(im->name, sizeof im->name,
              "%s view %s, image %dx%d (%d rays meet density, %d miss it)", args->value[OPT_VOLUME],
-             args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z", im->width, im->height, im->count,
-             im->empty);
+             volume_request_view(args), im->width, im->height, im->count, im->empty);
     snprintf(im->densest, sizeof im->densest, "%.17g,%.17g", densest[0], densest[1]);
     snprintf(im->size, sizeof im->size, "%dx%d", im->width, im->height);
     args->value[OPT_RAY] = im->densest;

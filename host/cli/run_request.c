@@ -339,13 +339,12 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
     set_image_params(run, args, m);
     struct image_source *source = &run->image;
     snprintf(source->volume, sizeof source->volume, "%s", args->value[OPT_VOLUME]);
-    snprintf(source->view, sizeof source->view, "%s",
-             args->value[OPT_CAMERA] ? "camera"
-             : args->value[OPT_VIEW] ? args->value[OPT_VIEW]
-                                     : "+z");
+    snprintf(source->view, sizeof source->view, "%s", volume_request_view(args));
     if (args->value[OPT_CAMERA]) {
         if (strlen(args->value[OPT_CAMERA]) >= sizeof source->camera)
-            tl_usage_error("--camera: at most %zu characters", sizeof source->camera - 1);
+            tl_usage_error("--camera '%s' is longer than the %zu characters a partial result "
+                           "keeps of it: give its numbers with fewer digits",
+                           text_quoted(args->value[OPT_CAMERA]), sizeof source->camera - 1);
         snprintf(source->camera, sizeof source->camera, "%s", args->value[OPT_CAMERA]);
     }
     source->density_scale = args->value[OPT_DENSITY_SCALE]

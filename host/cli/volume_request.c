@@ -76,7 +76,6 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
                       struct volume_view *view, double *u, double *w)
 {
     const char *spec = args->value[OPT_VOLUME];
-    const char *view_text = args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z";
     double scale = 1.0, point[2];
     volume_request_ray_point(args, point);
     *u = point[0];
@@ -106,7 +105,7 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
                            "trilinear mu is cubic between voxel planes, which no z,mu table "
                            "holds exactly");
     } else
-        volume_view_init(view, volume, "--view", view_text);
+        volume_view_init(view, volume, "--view", volume_request_view(args));
 }
 
 /* The ray's line in the grid's box coordinates, z in [0, 1] for its t, and the unit that
@@ -145,10 +144,16 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
 
 const char *const FILTER_NAMES[] = {"trilinear", "nearest", NULL};
 
+const char *volume_request_view(const struct parsed_args *args)
+{
+    return args->value[OPT_CAMERA] ? "camera"
+           : args->value[OPT_VIEW] ? args->value[OPT_VIEW]
+                                   : "+z";
+}
+
 void volume_request_looking(const struct parsed_args *args, char *out, size_t size)
 {
-    const char *view = args->value[OPT_VIEW] ? args->value[OPT_VIEW] : "+z";
-    run_looking(out, size, args->value[OPT_CAMERA] ? "camera" : view, args->value[OPT_CAMERA]);
+    run_looking(out, size, volume_request_view(args), args->value[OPT_CAMERA]);
 }
 
 int volume_request_filter(const struct parsed_args *args)
@@ -494,7 +499,7 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
     image_rays(args, &volume, &view, width, height, m->rays, 0);
     /* A camera's rays differ in length, so even one cell gives each its own majorant: as
      * a segment, in its own units. */
-    m->segmented = m->majorant_cells > 1 || view.camera;
+    m->segmented = run_image_segmented(m->majorant_cells, volume_request_view(args));
     if (m->segmented) {
 #pragma omp parallel for schedule(dynamic, 16)
         for (int i = 0; i < m->count; i++) {

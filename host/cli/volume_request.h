@@ -32,6 +32,8 @@ float *volume_request_grid(const struct parsed_args *args, size_t *values);
 extern const char *const FILTER_NAMES[];
 int volume_request_filter(const struct parsed_args *args);
 
+/* The options' view: --view's axis (default +z), or "camera" where --camera is given. */
+const char *volume_request_view(const struct parsed_args *args);
 /* How the options look at the volume, in words (core/run.h's run_looking): "view +z" or
  * "camera EYE:TARGET:FOV". */
 void volume_request_looking(const struct parsed_args *args, char *out, size_t size);

@@ -69,6 +69,11 @@ void run_ray_name(char *out, size_t size, const char *volume, const char *lookin
              default_filter(filter) ? "" : filter);
 }
 
+int run_image_segmented(int majorant_grid, const char *view)
+{
+    return majorant_grid > 1 || strcmp(view, "camera") == 0;
+}
+
 void run_looking(char *out, size_t size, const char *view, const char *camera)
 {
     if (strcmp(view, "camera") == 0)

@@ -129,6 +129,10 @@ void run_image_choice(struct run_definition *run);
 void run_ray_name(char *out, size_t size, const char *volume, const char *looking, double u,
                   double v, double density_scale, const char *filter);
 
+/* Whether an image's rays carry majorant segments: on a grid above one cell, or a camera's
+ * rays (view "camera"), which differ in length and so carry their majorants as one each. */
+int run_image_segmented(int majorant_grid, const char *view);
+
 /* How an image source looks at its volume, in words: "view +z", or "camera EYE:TARGET:FOV"
  * where its view is "camera". */
 void run_looking(char *out, size_t size, const char *view, const char *camera);

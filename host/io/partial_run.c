@@ -201,12 +201,6 @@ static void check_snapshots(const struct partial *p, const char *name)
 
 /* ---- an image run's medium ---- */
 
-/* Whether an image's rays have segments: on a grid above one cell, or a camera's. */
-static int image_segmented(const struct image_source *m)
-{
-    return m->majorant_grid > 1 || strcmp(m->view, "camera") == 0;
-}
-
 /* The header's image fields, each as the command line would have taken it. */
 static void image_source_of(const struct partial *p, const char *name, struct run_definition *run)
 {
@@ -233,7 +227,8 @@ static void image_source_of(const struct partial *p, const char *name, struct ru
                        "of range",
                        name);
     m->majorant_grid = (int)grid;
-    if (image_segmented(m) && (!e->segments || (!e->unbiased && m->majorant_scale < 1.0)))
+    if (run_image_segmented(m->majorant_grid, m->view) &&
+        (!e->segments || (!e->unbiased && m->majorant_scale < 1.0)))
         tl_usage_error("partial result %s: %s cannot run on majorant grid %d at majorant scale %s "
                        "(damaged or crafted)",
                        name, e->name, m->majorant_grid, text_number(m->majorant_scale));
@@ -309,7 +304,7 @@ static void read_ray(const struct partial *p, const char *name, const struct run
     const char *fault = NULL;
     if (!profile_knots_in_order(z, knots) || !finite_not_negative(g, knots))
         fault = "knots do not run in order from z 0 to 1 or have a negative or non-finite mu";
-    else if ((segments > 0) != image_segmented(&run->image))
+    else if ((segments > 0) != run_image_segmented(run->image.majorant_grid, run->image.view))
         fault = "segments do not match its majorant_grid";
     else if (segments > 0 &&
              (!increasing_span(b, segments + 1) || !boundaries_are_knots(b, segments, z, knots)))

@@ -134,11 +134,8 @@ static struct volume_ray camera_ray(const struct volume_view *view, double u, do
             view->forward[a] + (2.0 * u - 1.0) * view->right[a] + (1.0 - 2.0 * v) * view->up[a];
     }
     double enter, exit;
-    if (!volume_ray_clip(view->volume, &ray, &enter, &exit)) {
-        ray.t1 = 1;
-        return ray;
-    }
-    for (int a = 0; a < 3; a++) {
+    int meets = volume_ray_clip(view->volume, &ray, &enter, &exit);
+    for (int a = 0; a < 3 && meets; a++) {
         ray.origin[a] += enter * ray.direction[a];
         ray.direction[a] *= exit - enter;
     }
@@ -176,13 +173,12 @@ static int step_knots(const struct cubic_piece *pieces, int count, double length
     double value = count && pieces[0].t0 <= 0 ? length * pieces[0].c[0] : 0;
     z[knots] = 0;
     mu[knots++] = value;
-    for (int i = 0; i <= count && count > 0; i++) {
-        /* The value from here on: the piece's, or 0 past the last one. */
-        double at = i < count ? pieces[i].t0 : pieces[count - 1].t1;
+    for (int i = 0; i <= count; i++) {
+        /* The value from here on: the piece's, or 0 past the last one (none where it ends
+         * at 1, or there are no pieces). */
+        double at = i < count ? pieces[i].t0 : count ? pieces[count - 1].t1 : 1;
         double next = i < count ? length * pieces[i].c[0] : 0;
-        if (i == count && !(at < 1))
-            break;
-        if (next != value && at > 0) {
+        if (next != value && at > 0 && at < 1) {
             z[knots] = at;
             mu[knots++] = value;
             z[knots] = at;
