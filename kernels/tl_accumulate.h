@@ -35,14 +35,18 @@ typedef struct {
 } tl_lane_sums;
 #endif
 
+#if TL_LANES == 1
+typedef tl_u64 tl_vulong;
+#define TL_TO_ULONG(v) ((tl_u64)(v))
+#else
+typedef TL_CAT(ulong, TL_LANES) tl_vulong;
+#define TL_TO_ULONG(v) TL_CAT(convert_ulong, TL_LANES)(v)
+#endif
+
 typedef struct {
     tl_lane_sums sums;
     tl_vuint count, nonfinite, truncated;
-#if TL_LANES == 1
-    tl_u64 lookups;
-#else
-    TL_CAT(ulong, TL_LANES) lookups;
-#endif
+    tl_vulong lookups, crossings, crossings_squared;
 } tl_lane_totals;
 
 #if TL_ACCUMULATE == TL_ACCUMULATE_FLOAT_FLOAT
@@ -93,7 +97,7 @@ TL_FUNC void tl_lane_totals_clear(tl_lane_totals *t)
 #endif
     }
     t->count = t->nonfinite = t->truncated = 0u;
-    t->lookups = 0u;
+    t->lookups = t->crossings = t->crossings_squared = 0u;
 }
 
 /* Adds the samples that ended on the lanes of `ended`: their weights, the points they
@@ -106,11 +110,7 @@ TL_FUNC void tl_lane_totals_add(tl_lane_totals *t, tl_vmask ended, tl_vreal weig
     t->count += TL_ONES(TL_IMASK(taken));
     t->nonfinite += TL_ONES(TL_IMASK(ended & ~finite & ~capped));
     t->truncated += TL_ONES(TL_IMASK(ended & capped));
-#if TL_LANES == 1
-    t->lookups += ended ? lookups : 0u;
-#else
-    t->lookups += TL_CAT(convert_ulong, TL_LANES)(TL_IMASK(ended) ? lookups : 0u);
-#endif
+    t->lookups += TL_TO_ULONG(TL_IMASK(ended) ? lookups : 0u);
 #if TL_ACCUMULATE == TL_ACCUMULATE_DOUBLE
     tl_vacc d = TL_ACC_MASK(taken) ? TL_TO_ACC(weight) - (double)shift : 0.0;
     tl_vacc d2 = d * d;
@@ -131,24 +131,38 @@ TL_FUNC void tl_lane_totals_add(tl_lane_totals *t, tl_vmask ended, tl_vreal weig
 #endif
 }
 
+/* Adds the segment ends crossed by the samples that ended on the lanes of `ended` (their
+ * walks through majorant segments; nothing to add on a ray without segments). */
+TL_FUNC void tl_lane_totals_add_crossings(tl_lane_totals *t, tl_vmask ended, tl_vuint crossings)
+{
+    tl_vulong c = TL_TO_ULONG(TL_IMASK(ended) ? crossings : 0u);
+    t->crossings += c;
+    t->crossings_squared += c * c;
+}
+
 /* Reduces the lanes in a fixed order into one chunk record. */
 TL_FUNC void tl_lane_totals_write(const tl_lane_totals *t, TL_GLOBAL tl_chunk *out)
 {
     tl_u32 count[TL_LANES], nonfinite[TL_LANES], truncated[TL_LANES];
-    tl_u64 lookups[TL_LANES];
+    tl_u64 lookups[TL_LANES], crossings[TL_LANES], crossings_squared[TL_LANES];
     TL_VSTORE(t->count, count);
     TL_VSTORE(t->nonfinite, nonfinite);
     TL_VSTORE(t->truncated, truncated);
     TL_VSTORE(t->lookups, lookups);
+    TL_VSTORE(t->crossings, crossings);
+    TL_VSTORE(t->crossings_squared, crossings_squared);
     tl_chunk chunk;
-    chunk.count = chunk.nonfinite = chunk.truncated = 0u;
-    chunk.complete = 1u;
-    chunk.lookups = 0u;
+    tl_chunk_counts *n = &chunk.counts;
+    n->count = n->nonfinite = n->truncated = 0u;
+    n->complete = 1u;
+    n->lookups = n->crossings = n->crossings_squared = 0u;
     for (int i = 0; i < TL_LANES; i++) {
-        chunk.count += count[i];
-        chunk.nonfinite += nonfinite[i];
-        chunk.truncated += truncated[i];
-        chunk.lookups += lookups[i];
+        n->count += count[i];
+        n->nonfinite += nonfinite[i];
+        n->truncated += truncated[i];
+        n->lookups += lookups[i];
+        n->crossings += crossings[i];
+        n->crossings_squared += crossings_squared[i];
     }
     for (int k = 0; k < 4; k++) {
 #if TL_ACCUMULATE == TL_ACCUMULATE_DOUBLE

@@ -103,21 +103,26 @@ TL_DEFINE_CONFIG(tl_config_f32, float)
 TL_DEFINE_CONFIG(tl_config_f64, double)
 #endif
 
-/* What the device returns for one chunk of one configuration: counts, and the sums of
+/* What the device returns for one chunk of one configuration: its counts, then the sums of
  * d, d^2, d^3, d^4 with d = weight - shift, in double or as float-float pairs. */
 typedef struct {
-    tl_u32 count;     /* samples with a finite weight */
-    tl_u32 nonfinite; /* samples whose weight was NaN or infinite (left out of the sums) */
-    tl_u32 truncated; /* samples stopped at max_points (left out of the sums) */
-    tl_u32 complete;  /* 1: no loop of the work-item was cut short (see tl_estimate) */
-    tl_u64 lookups;   /* extinction evaluations of every sample of the chunk */
+    tl_u32 count;             /* samples with a finite weight */
+    tl_u32 nonfinite;         /* samples whose weight was NaN or infinite (left out of the sums) */
+    tl_u32 truncated;         /* samples stopped at max_points (left out of the sums) */
+    tl_u32 complete;          /* 1: no loop of the work-item was cut short (see tl_estimate) */
+    tl_u64 lookups;           /* extinction evaluations of every sample of the chunk */
+    tl_u64 crossings;         /* segment ends their walks crossed (DDA steps; 0 without segments) */
+    tl_u64 crossings_squared; /* the sum over samples of a sample's crossings squared */
+} tl_chunk_counts;
+
+typedef struct {
+    tl_chunk_counts counts;
     float hi[4], lo[4];
 } tl_chunk_ff;
 
 #if TL_FP64
 typedef struct {
-    tl_u32 count, nonfinite, truncated, complete;
-    tl_u64 lookups;
+    tl_chunk_counts counts;
     double sum[4];
 } tl_chunk_f64;
 #endif

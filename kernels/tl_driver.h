@@ -127,6 +127,10 @@ TL_FUNC void TL_E(run_chunk)(TL_GLOBAL tl_chunk *out, const TL_GLOBAL tl_config 
             continue; /* most iterations on long paths */
         tl_vreal weight = TL_E(finish)(&state, ended, &params);
         tl_lane_totals_add(&totals, ended, weight, config->shift, points, capped);
+        if (profile->segment_count) {
+            tl_lane_totals_add_crossings(&totals, ended, process.crossings);
+            process.crossings = TL_IMASK(ended) ? 0u : process.crossings;
+        }
 
         /* Lanes whose sample ended take their next one, if the chunk has it. */
         tl_vimask ended_words = TL_IMASK(ended);

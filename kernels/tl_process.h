@@ -31,6 +31,8 @@ typedef struct {
     tl_vuint segment;    /* with segments: the last point's */
     tl_vreal depth;      /* with segments: the walk's depth from 0 to it (the majorant's) */
     tl_real total_depth; /* with segments: the walk's depth over [0, 1] */
+    tl_vuint crossings;  /* with segments: the ends the sample's walk crossed (the driver
+                            counts them into the chunk and clears them per sample) */
 } tl_process;
 
 /* Segment s's rate in the walk: its majorant, or 1 on the support. */
@@ -100,6 +102,7 @@ TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
     p->segment = 0u;
     p->depth = (tl_real)0;
     p->total_depth = (tl_real)0;
+    p->crossings = 0u;
     for (tl_u32 i = 0; i < profile->segment_count; i++)
         p->total_depth +=
             tl_segment_rate(p, i) * (profile->segment_z[i + 1u] - profile->segment_z[i]);
@@ -118,7 +121,8 @@ TL_FUNC void tl_process_init(tl_process *p, tl_u32 sampling, tl_real step_scale,
  * support's) of `depth` further, and its segment; past the last segment, 2 (outside) and
  * segment_count. Segments of rate 0 are crossed at no depth. Each iteration either places the point
  * or crosses a segment: the walk's time per sample, which the host predicts, the two kinds
- * apart (core/segments.h). */
+ * apart (core/segments.h). Each crossing adds 1 to *s, so the callers count the crossings
+ * as the segments *s moved on (not in this loop, where a counter would slow every step). */
 TL_FUNC tl_real tl_segment_advance(const tl_process *walk, tl_real x, tl_u32 *s, tl_real depth)
 {
     const tl_profile *p = walk->profile;
@@ -175,8 +179,11 @@ TL_FUNC tl_vreal tl_segment_points(tl_process *p, tl_vmask live, tl_vreal u)
             w.at[i] = tl_segment_advance(p, w.at[i], &w.segment[i], step);
         }
     }
+    /* A Poisson point walks from segment 0, a flight from the last point's segment. */
+    tl_vuint from = p->sampling == TL_SAMPLING_POISSON ? 0u : p->segment;
     p->segment = TL_VLOAD(w.segment);
     p->depth = TL_VLOAD(w.depth);
+    p->crossings += TL_IMASK(live) ? p->segment - from : 0u;
     return TL_VLOAD(w.at);
 }
 
@@ -198,16 +205,20 @@ TL_FUNC tl_vreal tl_segment_place(tl_process *p, tl_vmask live, tl_vreal y)
 {
     tl_lane_walk w;
     tl_real target[TL_LANES];
+    tl_u32 crossed[TL_LANES];
     tl_lane_walk_load(p, live, &w);
     TL_VSTORE(y * p->total_depth, target);
     for (int i = 0; i < TL_LANES; i++) {
+        crossed[i] = 0u;
         if (!w.walks[i])
             continue;
         if (!(target[i] >= w.depth[i])) {
             w.at[i] = w.depth[i] = (tl_real)0;
             w.segment[i] = 0u;
         }
+        tl_u32 from = w.segment[i];
         w.at[i] = tl_segment_advance(p, w.at[i], &w.segment[i], target[i] - w.depth[i]);
+        crossed[i] = w.segment[i] - from;
         if (w.segment[i] >= p->profile->segment_count)
             w.at[i] = tl_segment_last_point(p->profile, &w.segment[i]);
         w.depth[i] = target[i];
@@ -215,6 +226,7 @@ TL_FUNC tl_vreal tl_segment_place(tl_process *p, tl_vmask live, tl_vreal y)
     p->x = TL_VLOAD(w.at);
     p->segment = TL_VLOAD(w.segment);
     p->depth = TL_VLOAD(w.depth);
+    p->crossings += TL_VLOAD(crossed);
     return p->x;
 }
 

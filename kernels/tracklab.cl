@@ -70,7 +70,7 @@ __kernel void tl_estimate(__global const tl_config *configs, __global const tl_r
     __global tl_chunk *out = &chunks[((size_t)c * launch.chunk_count + k) * launch.pieces + piece];
     TL_E(run_chunk)
     (out, config, &profile, thresholds, launch.seed, launch.stream, TL_SAMPLING, begin, size);
-    out->complete = tl_loops_run(launch.loop_check) == launch.loop_check;
+    out->counts.complete = tl_loops_run(launch.loop_check) == launch.loop_check;
 }
 
 /* The tests' kernels, built into their programs alone (-DTL_TEST_KERNELS, tests/device_test.h):
@@ -90,9 +90,9 @@ __kernel void tl_layout(__global tl_u32 *out)
     out[3] = TL_OFFSET(c, param);
     out[4] = TL_OFFSET(c, shift);
     out[5] = (tl_u32)sizeof(tl_chunk);
-    out[6] = TL_OFFSET(k, count);
-    out[7] = TL_OFFSET(k, truncated);
-    out[8] = TL_OFFSET(k, lookups);
+    out[6] = TL_OFFSET(k, counts.count);
+    out[7] = TL_OFFSET(k, counts.truncated);
+    out[8] = TL_OFFSET(k, counts.lookups);
 #if TL_ACCUMULATE == TL_ACCUMULATE_DOUBLE
     out[9] = TL_OFFSET(k, sum);
 #else
@@ -104,8 +104,9 @@ __kernel void tl_layout(__global tl_u32 *out)
     out[13] = TL_OFFSET(l, profile_kind);
     out[14] = TL_OFFSET(l, loop_budget);
     out[15] = TL_OFFSET(l, loop_check);
-    out[16] = TL_OFFSET(k, complete);
+    out[16] = TL_OFFSET(k, counts.complete);
     out[17] = TL_OFFSET(c, profile_first);
+    out[18] = TL_OFFSET(k, counts.crossings_squared);
 }
 
 /* Philox on lanes for a test: work-item i, lane l computes counter (i, i * TL_LANES + l,

@@ -10,6 +10,12 @@
  * - cost (lookups per sample), for every estimator: within 5 sd of ref_cost, the sd from the
  *   file's ref_cost_variance (the estimator's own count variance, or its bound for walks
  *   that stop early), exact where that is 0;
+ * - crossings (segment ends per sample), where the run's rays have majorant segments: within
+ *   5 sd of ref_crossings, the sd from ref_crossings_variance, exact where that is 0; where
+ *   it is not derived (NaN: own points' walks) from the measured crossings_variance, but no
+ *   less than half the difference: a whole count that is c but for rare other values, unseen
+ *   in the sample, has a mean off c by p d and a variance of about p d^2 >= p d (d >= 1 their
+ *   distance; own points cross a rarely crossed end one at a time);
  * - means, where the sample mean is close to normal: from the closed forms, excess kurtosis
  *   below 0.01 (relsd of the sample variance below 0.1) and skewness below 0.1; without
  *   them, the same criteria on the measured fourth and third moments, and, where the
@@ -114,10 +120,16 @@ static int *match_reference_rows(const struct csv_table *m, int first, int rows,
     return match;
 }
 
+/* |measured - expected| in standard errors se: 0 or infinite where se is 0. */
+static double deviation(double measured, double expected, double se)
+{
+    return se > 0.0 ? fabs(measured - expected) / se : measured == expected ? 0.0 : INFINITY;
+}
+
 struct stats {
     int normal_means, z2_count, rounding_dominated, heavy, heavy_untested, normal_variances,
-        cost_checked, exact;
-    double z2_sum, worst_z, worst_heavy_z, worst_variance, worst_cost;
+        cost_checked, crossings_checked, exact;
+    double z2_sum, worst_z, worst_heavy_z, worst_variance, worst_cost, worst_crossings;
 };
 
 int main(int argc, char **argv)
@@ -156,6 +168,8 @@ int main(int argc, char **argv)
         return check_summary();
     CHECK(csv_table_find(&m, "ref_cost_variance") >= 0, "the CSV lacks ref_cost_variance");
 
+    int has_crossings = csv_table_find(&m, "crossings") >= 0;
+
     int heavy_total = 0;
     for (int row = 0; row < rows; row++) {
         int rr = has_reference ? reference_row[row] : row;
@@ -187,10 +201,11 @@ int main(int argc, char **argv)
         double cost = value(&m, mr, "cost"), ref_cost = value(&m, mr, "ref_cost");
         if (ref_cost == 0.0 && ref_var == 0.0) {
             /* An image's empty ray: every value is 1 and nothing runs, exactly. */
-            CHECK(mean == expected && measured_var == 0.0 && cost == 0.0,
+            double crossings = has_crossings ? value(&m, mr, "crossings") : 0.0;
+            CHECK(mean == expected && measured_var == 0.0 && cost == 0.0 && crossings == 0.0,
                   "row %d: an exact configuration (no cost, no variance) measured mean %.17g, "
-                  "variance %.17g, cost %.17g",
-                  row, mean, measured_var, cost);
+                  "variance %.17g, cost %.17g, crossings %.17g",
+                  row, mean, measured_var, cost, crossings);
             s.exact++;
             continue;
         }
@@ -215,14 +230,25 @@ int main(int argc, char **argv)
                   (isnan(zscore) && isnan(column_z)),
               "row %d: zscore column %.17g, recomputed %.17g", row, zscore, column_z);
 
-        double cost_sd = sqrt(value(&m, mr, "ref_cost_variance") / n);
-        double cost_dev = cost_sd > 0.0      ? fabs(cost - ref_cost) / cost_sd
-                          : cost == ref_cost ? 0.0
-                                             : INFINITY;
+        double cost_dev = deviation(cost, ref_cost, sqrt(value(&m, mr, "ref_cost_variance") / n));
         s.cost_checked++;
         s.worst_cost = fmax(s.worst_cost, cost_dev);
         CHECK(cost_dev < SIGMAS, "row %d: cost %.17g, expected %.17g (%.3g sd)", row, cost,
               ref_cost, cost_dev);
+        if (has_crossings) {
+            double crossings = value(&m, mr, "crossings");
+            double expected_crossings = value(&m, mr, "ref_crossings");
+            double crossings_variance = value(&m, mr, "ref_crossings_variance");
+            if (isnan(crossings_variance))
+                crossings_variance = fmax(value(&m, mr, "crossings_variance"),
+                                          0.5 * fabs(crossings - expected_crossings));
+            double crossings_dev =
+                deviation(crossings, expected_crossings, sqrt(crossings_variance / n));
+            s.crossings_checked++;
+            s.worst_crossings = fmax(s.worst_crossings, crossings_dev);
+            CHECK(crossings_dev < SIGMAS, "row %d: crossings %.17g, expected %.17g (%.3g sd)", row,
+                  crossings, expected_crossings, crossings_dev);
+        }
 
         double v = isfinite(ref_var) ? ref_var : measured_var;
         int normal;
@@ -285,10 +311,12 @@ int main(int argc, char **argv)
           z2_mean, s.z2_count, z2_limit);
     printf("%s, %d configurations: %d normal means (largest |z| %.2f; mean z^2 %.3f over %d, "
            "1 +- %.3f; %d rounding-dominated); %d heavy-tailed (largest |z| %.3g, bound %.0f), "
-           "%d untested; %d variances (largest %.2f sd); %d costs (largest %.2f sd); %d exact\n",
+           "%d untested; %d variances (largest %.2f sd); %d costs (largest %.2f sd); %d crossings "
+           "(largest %.2f sd); %d exact\n",
            estimator, rows, s.normal_means, s.worst_z, z2_mean, s.z2_count, z2_limit,
            s.rounding_dominated, s.heavy, s.worst_heavy_z, heavy_limit, s.heavy_untested,
-           s.normal_variances, s.worst_variance, s.cost_checked, s.worst_cost, s.exact);
+           s.normal_variances, s.worst_variance, s.cost_checked, s.worst_cost, s.crossings_checked,
+           s.worst_crossings, s.exact);
     free(reference_row);
     csv_table_free(&m);
     if (has_reference)

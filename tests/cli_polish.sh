@@ -74,14 +74,14 @@ expect_status 2 "needs LO < HI" -- render --profile bump --mu-c 1:1 --csv x.csv 
 expect_status 2 "takes no arguments" -- version extra
 
 # 'tracklab columns' lists every column a render writes, in order (a plane run: not those
-# of image runs).
+# of image runs, nor those of image runs on majorant segments).
 "$TRACKLAB" render -q --estimator rrt --profile bump --size 4x4 --samples 1024 --csv all.csv
-listed=$("$TRACKLAB" columns | awk 'NR > 1 && /^[^ ]/ && !/image runs:/ { print $1 }' |
+listed=$("$TRACKLAB" columns | awk 'NR > 1 && /^[^ ]/ && !/image runs/ { print $1 }' |
     sed 's/^y_param$/mu_c/; s/^x_param$/mubar/')
 written=$(csv_rows all.csv | head -n 1 | tr , '\n')
 [ "$listed" = "$written" ] && pass || fail "columns: listed $(echo $listed), written $(echo $written)"
-# An image run writes them all.
-"$TRACKLAB" render -q --volume cloud --size 2x2 --samples 1024 --csv image.csv
+# An image run on majorant segments writes them all.
+"$TRACKLAB" render -q --volume cloud --size 2x2 --samples 1024 --majorant-grid 2 --csv image.csv
 listed=$("$TRACKLAB" columns | awk 'NR > 1 && /^[^ ]/ { print $1 }' | sed 's/^y_param$/mu_c/; s/^x_param$/mubar/')
 written=$(csv_rows image.csv | head -n 1 | tr , '\n')
 [ "$listed" = "$written" ] && pass || fail "image columns: listed $(echo $listed), written $(echo $written)"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # tracklab sweep: the table of estimators x majorant grids x controls on a volume's image.
 # Each row's image error and lookups against the closed forms' within 5 of their predicted
-# sd (error_z, lookups_z),
-# one best row per estimator (the first of equal ones), the Markdown table, and bad input.
+# sd (error_z, lookups_z), its crossings of majorant segments (none on one cell, RRT's the
+# expected ones), one best row per estimator (the first of equal ones), the Markdown table, and bad input.
 #   sweep.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
 cd "$WORK" || exit 1
@@ -21,6 +21,15 @@ for r in rows:
     assert math.isfinite(z) and abs(z) < 5, (r["estimator"], r["majorant_grid"], z)
     assert int(r["rays"]) == 64 and 0 < int(r["empty_rays"]) < 64, r
     assert abs(float(r["lookups_z"])) < 5, (r["estimator"], r["majorant_grid"], r["lookups_z"])
+    # One cell: no segments to cross. RRT crosses every segment of its ray once a sample,
+    # so its mean is the expected one to rounding; check_plane tests the others ray by ray.
+    crossings, expected = float(r["crossings"]), float(r["ref_crossings"])
+    if r["majorant_grid"] == "1":
+        assert crossings == 0 and expected == 0, r
+    else:
+        assert expected > 0 and crossings > 0, r
+    if r["estimator"] == "rrt":
+        assert abs(crossings - expected) <= 1e-12 * expected, r
 for name in ("rrt", "delta", "ray-marching"):
     assert sum(int(r["best"]) for r in rows if r["estimator"] == name) == 1, name
 ' sweep.csv && [ "$(grep -c '^| rrt |' sweep.md)" -eq 4 ]; then

@@ -78,8 +78,7 @@ static void device_moments(const struct cl_target *target, int lanes, const floa
     double sums[4];
     for (int k = 0; k < 4; k++)
         sums[k] = (double)result.hi[k] + (double)result.lo[k];
-    moments_from_sums(out, result.count, result.nonfinite, result.truncated, result.lookups, sums,
-                      shift, 1.0);
+    moments_from_sums(out, &result.counts, sums, shift, 1.0);
     clReleaseMemObject(weights);
     clReleaseMemObject(chunk);
     clReleaseKernel(kernel);

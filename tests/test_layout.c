@@ -10,20 +10,21 @@
 
 _Static_assert(sizeof(tl_config_f32) == 64, "tl_config_f32 is 64 bytes");
 _Static_assert(sizeof(tl_config_f64) == 96, "tl_config_f64 is 96 bytes");
-_Static_assert(sizeof(tl_chunk_f64) == 56 && sizeof(tl_chunk_ff) == 56, "chunks are 56 bytes");
+_Static_assert(sizeof(tl_chunk_f64) == 72 && sizeof(tl_chunk_ff) == 72, "chunks are 72 bytes");
 _Static_assert(sizeof(tl_launch) == 64, "tl_launch is 64 bytes");
 
-enum { FIELDS = 18 }; /* what tl_layout reports */
+enum { FIELDS = 19 }; /* what tl_layout reports */
 
 #define HOST_LAYOUT(config, chunk, sums)                                                           \
     {                                                                                              \
         sizeof(config), offsetof(config, index), offsetof(config, max_points),                     \
             offsetof(config, param), offsetof(config, shift), sizeof(chunk),                       \
-            offsetof(chunk, count), offsetof(chunk, truncated), offsetof(chunk, lookups),          \
-            offsetof(chunk, sums), sizeof(tl_launch), offsetof(tl_launch, sample_end),             \
-            offsetof(tl_launch, config_count), offsetof(tl_launch, profile_kind),                    \
-            offsetof(tl_launch, loop_budget), offsetof(tl_launch, loop_check),                     \
-            offsetof(chunk, complete), offsetof(config, profile_first)                             \
+            offsetof(chunk, counts.count), offsetof(chunk, counts.truncated),                      \
+            offsetof(chunk, counts.lookups), offsetof(chunk, sums), sizeof(tl_launch),             \
+            offsetof(tl_launch, sample_end), offsetof(tl_launch, config_count),                    \
+            offsetof(tl_launch, profile_kind), offsetof(tl_launch, loop_budget),                   \
+            offsetof(tl_launch, loop_check), offsetof(chunk, counts.complete),                     \
+            offsetof(config, profile_first), offsetof(chunk, counts.crossings_squared)             \
     }
 
 static void check_variant(const struct cl_target *target, int use_double, int accumulate)

@@ -25,7 +25,11 @@ static struct moments chunk_of(const double *values, int n, double shift)
         sums[0] += d, sums[1] += d * d, sums[2] += d * d * d, sums[3] += d * d * d * d;
     }
     struct moments m;
-    moments_from_sums(&m, (tl_u32)n, 0, 0, (tl_u64)(3 * n), sums, shift, 1.0);
+    tl_chunk_counts counts = {.count = (tl_u32)n,
+                              .lookups = (tl_u64)(3 * n),
+                              .crossings = (tl_u64)(2 * n),
+                              .crossings_squared = (tl_u64)(5 * n)};
+    moments_from_sums(&m, &counts, sums, shift, 1.0);
     return m;
 }
 
@@ -59,6 +63,9 @@ static void test_pairwise_merge(void)
     }
     CHECK(all.count == N && all.lookups == 3u * N, "counts %llu, lookups %llu",
           (unsigned long long)all.count, (unsigned long long)all.lookups);
+    CHECK(all.crossings == 2u * N && all.crossings_squared == 5u * N,
+          "crossings %llu, their squares %llu", (unsigned long long)all.crossings,
+          (unsigned long long)all.crossings_squared);
     CHECK_CLOSE(all.mean, want[0], 1e-13);
     CHECK_CLOSE(all.m2, want[1], 1e-11);
     CHECK_CLOSE(all.m3, want[2], 1e-9);

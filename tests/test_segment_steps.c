@@ -62,6 +62,27 @@ typedef void (*chunk_function)(tl_chunk *out, const tl_config *config, const tl_
                                const tl_u32 *thresholds, tl_u32 seed, tl_u32 stream,
                                tl_u32 sampling, tl_u64 chunk_begin, tl_u32 chunk_size);
 
+/* A chunk's sum of squared crossings is that of its samples run one by one (a chunk of one
+ * sample at the sample's index draws that sample's numbers). Leaves walk_counts at 0. */
+static void check_crossing_squares(const struct estimator *e, chunk_function run_chunk,
+                                   const tl_config *record, const tl_profile *profile,
+                                   const struct run_definition *run, const struct run_setup *setup,
+                                   tl_u32 sampling, const tl_chunk *chunk)
+{
+    tl_u64 squares = 0u;
+    for (tl_u32 j = 0; j < TL_CHUNK_SAMPLES; j++) {
+        tl_chunk one;
+        walk_counts[0] = 0;
+        run_chunk(&one, record, profile, setup->poisson.words, run->seed, run->stream, sampling, j,
+                  1u);
+        squares += (tl_u64)walk_counts[0] * (tl_u64)walk_counts[0];
+    }
+    walk_counts[0] = walk_counts[1] = 0;
+    CHECK(chunk->counts.crossings_squared == squares,
+          "%s: the chunk's squared crossings %llu, its samples' one by one %llu", e->name,
+          (unsigned long long)chunk->counts.crossings_squared, (unsigned long long)squares);
+}
+
 /* A profile on knots z_k = k / (n - 1) with mu from `mu`, and segments at every `every`-th
  * knot, each with majorant `scale` times its largest mu (0 where mu is 0 throughout) and
  * its mean as control (which an estimator without one, delta, must not get: the driver
@@ -106,7 +127,7 @@ static double depth_to(const struct profile *p, double z)
 static void direct_steps(const struct profile *p, struct segment_steps out[3])
 {
     for (int k = 0; k < 3; k++)
-        out[k] = (struct segment_steps){0.0, 0.0};
+        out[k] = (struct segment_steps){0.0, 0.0, 0.0};
     for (int i = 0; i < p->segment_count; i++) {
         double a = p->segment_z[i], b = p->segment_z[i + 1], r = p->segment_rate[i];
         out[0].crossings += 1.0;
@@ -127,6 +148,9 @@ static void direct_steps(const struct profile *p, struct segment_steps out[3])
  * totals), the sample variance, and the closed forms. */
 struct measured {
     double steps[2], steps_se[2], mean, mean_se, variance;
+    /* A sample's crossings: their variance (the mean of the chunks' sample variances, from
+     * the chunk's counted squares) and its se from those variances' spread. */
+    double crossings_variance, crossings_variance_se;
     double measured_relsd; /* of the sample variance, from the sample's fourth moment */
     struct estimator_reference reference;
 };
@@ -162,18 +186,29 @@ static void measure(const struct estimator *e, chunk_function run_chunk, const s
     double scale = exp(config->log_scale), n = (double)CHUNKS * TL_CHUNK_SAMPLES;
     double steps[2] = {0.0}, step_squares[2] = {0.0}, mean = 0.0, mean_squares = 0.0;
     double d[4] = {0.0};
-    double finite = 0.0;
+    double finite = 0.0, chunk_variances = 0.0, chunk_variance_squares = 0.0;
     for (int k = 0; k < CHUNKS; k++) {
         tl_chunk chunk;
         walk_counts[0] = walk_counts[1] = 0;
         run_chunk(&chunk, record, &profile, setup.poisson.words, run.seed, run.stream, sampling,
                   (tl_u64)k * TL_CHUNK_SAMPLES, TL_CHUNK_SAMPLES);
-        finite += chunk.count;
+        finite += chunk.counts.count;
+        /* The chunk's own count of crossings is the walk's. */
+        CHECK(chunk.counts.crossings == (tl_u64)walk_counts[0],
+              "%s: the chunk counted %llu crossings where the walk made %ld", e->name,
+              (unsigned long long)chunk.counts.crossings, walk_counts[0]);
         for (int j = 0; j < 2; j++) {
             double per_sample = (double)walk_counts[j] / TL_CHUNK_SAMPLES;
             steps[j] += per_sample;
             step_squares[j] += per_sample * per_sample;
         }
+        if (k == 0)
+            check_crossing_squares(e, run_chunk, record, &profile, &run, &setup, sampling, &chunk);
+        double c = (double)chunk.counts.crossings, size = TL_CHUNK_SAMPLES;
+        double chunk_variance =
+            ((double)chunk.counts.crossings_squared - c * c / size) / (size - 1);
+        chunk_variances += chunk_variance;
+        chunk_variance_squares += chunk_variance * chunk_variance;
         double chunk_mean = scale * (record->shift + chunk.sum[0] / TL_CHUNK_SAMPLES);
         mean += chunk_mean;
         mean_squares += chunk_mean * chunk_mean;
@@ -186,6 +221,11 @@ static void measure(const struct estimator *e, chunk_function run_chunk, const s
         out->steps_se[j] = sqrt(
             fmax(step_squares[j] / CHUNKS - out->steps[j] * out->steps[j], 0.0) / (CHUNKS - 1));
     }
+    out->crossings_variance = chunk_variances / CHUNKS;
+    out->crossings_variance_se = sqrt(
+        fmax(chunk_variance_squares / CHUNKS - out->crossings_variance * out->crossings_variance,
+             0.0) /
+        (CHUNKS - 1));
     out->mean = mean / CHUNKS;
     out->mean_se = sqrt(fmax(mean_squares / CHUNKS - out->mean * out->mean, 0.0) / (CHUNKS - 1));
     double o = d[0] / n, m2 = d[1] / n - o * o; /* central moments of d, about its mean o */
@@ -310,6 +350,16 @@ static void check_walks(const char *name, const double *mu, int n, int every, do
                   "%s, %s: the kernel's walk made %.6g +- %.2g %s per sample, predicted %.6g", name,
                   w->walk, m.steps[j], m.steps_se[j], kind, predicted[j]);
         }
+        /* The crossings' variance where the host derives it (core/segments.h): within 5 se of
+         * the chunks' mean sample variance, exactly 0 where the count is fixed. */
+        if (!isnan(steps.crossings_variance))
+            CHECK(steps.crossings_variance == 0.0
+                      ? m.crossings_variance == 0.0
+                      : fabs(m.crossings_variance - steps.crossings_variance) <=
+                                5.0 * m.crossings_variance_se &&
+                            m.crossings_variance_se < 0.02 * steps.crossings_variance,
+                  "%s, %s: a sample's crossings vary by %.6g +- %.2g, predicted %.6g", name,
+                  w->walk, m.crossings_variance, m.crossings_variance_se, steps.crossings_variance);
         check_estimate(name, w->walk, &m);
     }
     profile_free(&p);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Image runs (render --volume without --ray: one ray per pixel of the view): every estimator
 # on a built-in cloud agrees, pixel by pixel, with its closed forms or, without them, with the
-# ray's exact transmittance (tests/check_plane.c; the reference columns themselves are
+# ray's exact transmittance (tests/check_plane.c), on one cell and on a majorant grid, whose
+# segment crossings are held to their prediction too (the reference columns themselves are
 # checked against an independent reference by volume_image_reference.py); the view part of
 # the EXR is the measured transmittance; and the options' bad input.
 #   volume_image.sh TRACKLAB CHECK_PLANE
@@ -17,6 +18,24 @@ for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
         pass
     else
         fail "$estimator on the cloud's image: $(tail -n 3 check.log 2>/dev/null)"
+    fi
+done
+
+# On a majorant grid the walks through its segments too: every ray's measured crossings
+# against the predicted ones (check_plane), and the run's total in its JSON summary.
+for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
+    if "$TRACKLAB" render -q --estimator "$estimator" --volume cloud --density-scale 3 \
+        --size 8x8 --samples 20000 --seed 9 --majorant-grid 8 --csv grid.csv --json grid.json &&
+        "$check_plane" grid.csv >check.log 2>&1 &&
+        grep -q '; [1-9][0-9]* crossings (largest' check.log &&
+        python3 -c 'import csv, json, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if l[0] != "#"))
+total = sum(float(r["crossings"]) * int(r["samples"]) for r in rows)
+assert total > 0 and json.load(open(sys.argv[2]))["crossings"] == round(total), total
+' grid.csv grid.json; then
+        pass
+    else
+        fail "$estimator on the cloud's image on a majorant grid: $(tail -n 3 check.log 2>/dev/null)"
     fi
 done
 

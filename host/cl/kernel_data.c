@@ -123,14 +123,12 @@ static int record_moments(const void *chunks, size_t at, int float_float, double
         double sums[4];
         for (int j = 0; j < 4; j++)
             sums[j] = (double)ch->hi[j] + (double)ch->lo[j];
-        moments_from_sums(out, ch->count, ch->nonfinite, ch->truncated, ch->lookups, sums, shift,
-                          scale);
-        return ch->complete != 0u;
+        moments_from_sums(out, &ch->counts, sums, shift, scale);
+        return ch->counts.complete != 0u;
     }
     const tl_chunk_f64 *ch = (const tl_chunk_f64 *)chunks + at;
-    moments_from_sums(out, ch->count, ch->nonfinite, ch->truncated, ch->lookups, ch->sum, shift,
-                      scale);
-    return ch->complete != 0u;
+    moments_from_sums(out, &ch->counts, ch->sum, shift, scale);
+    return ch->counts.complete != 0u;
 }
 
 int chunks_to_moments(const struct config_class *c, const struct run_setup *s, int first, int count,

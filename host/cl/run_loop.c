@@ -134,8 +134,9 @@ static void fill_empty(const struct run_setup *s, uint64_t sample_begin, int chu
             uint64_t begin = sample_begin + (uint64_t)k * TL_CHUNK_SAMPLES;
             uint64_t rest = end > begin ? end - begin : 0;
             tl_u32 size = rest < TL_CHUNK_SAMPLES ? (tl_u32)rest : TL_CHUNK_SAMPLES;
-            moments_from_sums(&round[(size_t)i * (size_t)chunks + (size_t)k], size, 0, 0, 0,
-                              zero_sums, 1.0, 1.0);
+            tl_chunk_counts counts = {.count = size};
+            moments_from_sums(&round[(size_t)i * (size_t)chunks + (size_t)k], &counts, zero_sums,
+                              1.0, 1.0);
         }
     }
 }
@@ -143,11 +144,13 @@ static void fill_empty(const struct run_setup *s, uint64_t sample_begin, int chu
 void run_totals_of_state(const struct run_state *state, struct run_totals *totals)
 {
     totals->samples = totals->lookups = totals->nonfinite = totals->truncated = 0;
+    totals->crossings = 0;
     for (int i = 0; i < state->count; i++) {
         struct moments m;
         run_state_result(state, i, &m);
         totals->samples += m.count + m.nonfinite + m.truncated;
         totals->lookups += m.lookups;
+        totals->crossings += m.crossings;
         totals->nonfinite += m.nonfinite;
         totals->truncated += m.truncated;
     }

@@ -21,6 +21,7 @@ struct run_loop_options {
 struct run_totals {
     double seconds; /* wall time of the rounds */
     uint64_t samples, lookups, nonfinite, truncated;
+    uint64_t crossings; /* segment ends crossed by the samples' walks (DDA steps) */
     int rounds;
 };
 

@@ -158,7 +158,7 @@ static void time_calibration_images(struct image_measurement *images, int count,
     for (int k = 0; k < count; k++) {
         const struct run_definition *run = &images[k].request.run;
         double n = (double)run->samples;
-        out[k] = (struct image_timing){timing_on_device(timing[k]), {0.0, 0.0}};
+        out[k] = (struct image_timing){timing_on_device(timing[k]), {0.0, 0.0, 0.0}};
         out[k].timing.samples = 0.0;
         for (int i = 0; i < images[k].setup.count; i++) {
             const struct config_setup *c = &images[k].setup.configs[i];

@@ -309,8 +309,8 @@ static void pilot(struct job *j, const struct cl_target *target, const struct bu
                 p.variance = result_variance(m);
                 p.bias = e->unbiased ? 0.0 : p.mean - ctx.transmittance;
                 p.lookups = e->expected_points(&ctx, p.params, run.sampling);
-                p.seconds_per_sample =
-                    cost_model_seconds(&a->cost, 1.0, p.lookups, (struct segment_steps){0.0, 0.0});
+                p.seconds_per_sample = cost_model_seconds(&a->cost, 1.0, p.lookups,
+                                                          (struct segment_steps){0.0, 0.0, 0.0});
                 p.samples = budget_samples(b, p.seconds_per_sample);
                 p.error = p.variance + p.samples * p.bias * p.bias;
                 p.mse = p.error / p.samples;

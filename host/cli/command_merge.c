@@ -360,6 +360,7 @@ int command_merge(int argc, char **argv)
     for (int i = 0; i < setup.count; i++) {
         summary.samples += stats[i].count + stats[i].nonfinite + stats[i].truncated;
         summary.lookups += stats[i].lookups;
+        summary.crossings += stats[i].crossings;
     }
     render_write_outputs(&outputs, &result, &merged, &summary);
     int quiet = args.value[OPT_QUIET] != NULL;

@@ -1,7 +1,8 @@
 /* tracklab sweep: every estimator, majorant grid resolution and control of the lists on one
  * image of a volume, each measured as an image: the error summed over its rays (the
  * variance, or for a biased estimator N (mean - T)^2, which estimates N times the N-sample
- * MSE without bias), the lookups per ray and sample, and the kernel's seconds, with the
+ * MSE without bias), the lookups and the segment ends crossed (DDA steps) per ray and
+ * sample, and the kernel's seconds, with the
  * closed forms' error and lookups where they exist; a table in CSV and Markdown, and each
  * estimator's best (the least error x lookups). */
 #include "cli/commands.h"
@@ -31,6 +32,7 @@ struct sweep_case {
     double error, error_ref, error_z; /* summed over the rays; z from the closed forms */
     double lookups, lookups_ref;      /* per ray and sample */
     double lookups_z;                 /* their difference in standard errors */
+    double crossings, crossings_ref;  /* per ray and sample, measured and expected */
     double seconds;                   /* the kernel's, for the whole image */
     int best;                         /* the least error x lookups of its estimator */
 };
@@ -88,9 +90,9 @@ static void measure(struct sweep_case *k, const struct parsed_args *args,
     struct image_measurement m;
     image_measure(&m, &a, &defaults, target, 1);
     double n = (double)m.request.run.samples, error_var = 0.0, lookups = 0.0, samples = 0.0;
-    double cost_var = 0.0;
+    double cost_var = 0.0, crossings = 0.0;
     k->rays = m.setup.count;
-    k->error = k->error_ref = k->lookups_ref = 0.0;
+    k->error = k->error_ref = k->lookups_ref = k->crossings_ref = 0.0;
     for (int i = 0; i < m.setup.count; i++) {
         const struct config_setup *c = &m.setup.configs[i];
         double e, e_ref, e_var;
@@ -101,11 +103,14 @@ static void measure(struct sweep_case *k, const struct parsed_args *args,
         error_var += e_var;
         k->lookups_ref += c->reference.cost / m.setup.count;
         cost_var += c->reference.cost_variance;
+        k->crossings_ref += c->reference.crossings / m.setup.count;
         lookups += (double)m.stats[i].lookups;
+        crossings += (double)m.stats[i].crossings;
         samples += (double)(m.stats[i].count + m.stats[i].nonfinite + m.stats[i].truncated);
     }
     k->samples = samples;
     k->lookups = lookups / samples;
+    k->crossings = crossings / samples;
     k->error_z = (k->error - k->error_ref) / sqrt(error_var);
     /* The lookups per ray are the mean of the rays' means of N samples each. */
     double lookups_sd = sqrt(cost_var / n) / m.setup.count;
@@ -134,7 +139,7 @@ static void mark_best(struct sweep_case *cases, int count)
 
 static const char *const CSV_HEADER =
     "estimator,majorant_grid,control,rays,empty_rays,samples,error,ref_error,error_z,lookups,"
-    "ref_lookups,lookups_z,seconds,error_x_lookups,error_x_seconds,best\n";
+    "ref_lookups,lookups_z,crossings,ref_crossings,seconds,error_x_lookups,error_x_seconds,best\n";
 
 /* error x seconds: the image's error times the kernel's seconds per sample of every ray. */
 static double error_seconds(const struct sweep_case *k)
@@ -148,10 +153,11 @@ static void write_csv(FILE *f, const struct sweep_case *cases, int count)
     for (int i = 0; i < count; i++) {
         const struct sweep_case *k = &cases[i];
         fprintf(f,
-                "%s,%d,%s,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
+                "%s,%d,%s,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                "%.17g,%d\n",
                 k->estimator->name, k->cells, k->control, k->rays, k->empty, k->samples, k->error,
-                k->error_ref, k->error_z, k->lookups, k->lookups_ref, k->lookups_z, k->seconds,
-                k->error * k->lookups, error_seconds(k), k->best);
+                k->error_ref, k->error_z, k->lookups, k->lookups_ref, k->lookups_z, k->crossings,
+                k->crossings_ref, k->seconds, k->error * k->lookups, error_seconds(k), k->best);
     }
 }
 
@@ -159,14 +165,14 @@ static void write_markdown(FILE *f, const struct sweep_case *cases, int count, c
 {
     fprintf(f, "%s\n\n", title);
     fputs("| estimator | majorant grid | control | image error | closed form | lookups per "
-          "ray | error x lookups | error x seconds | best |\n|---|---|---|---|---|---|---|---|"
-          "---|\n",
+          "ray | crossings per ray | error x lookups | error x seconds | best |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n",
           f);
     for (int i = 0; i < count; i++) {
         const struct sweep_case *k = &cases[i];
-        fprintf(f, "| %s | %d | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %s |\n", k->estimator->name,
-                k->cells, k->control, k->error, k->error_ref, k->lookups, k->error * k->lookups,
-                error_seconds(k), k->best ? "yes" : "");
+        fprintf(f, "| %s | %d | %s | %.4g | %.4g | %.4g | %.4g | %.4g | %.4g | %s |\n",
+                k->estimator->name, k->cells, k->control, k->error, k->error_ref, k->lookups,
+                k->crossings, k->error * k->lookups, error_seconds(k), k->best ? "yes" : "");
     }
 }
 

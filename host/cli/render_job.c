@@ -370,6 +370,7 @@ void render_job_run(const struct render_job *job, const struct cl_target *target
     summary->seconds = totals.seconds;
     summary->samples = totals.samples;
     summary->lookups = totals.lookups;
+    summary->crossings = totals.crossings;
     metadata_real(&result.metadata, "seconds", totals.seconds);
     render_add_snapshots(&result, &state);
     double writing_start = monotonic_seconds();
@@ -438,15 +439,26 @@ void render_write_outputs(const struct render_outputs *o, const struct result *r
     snprintf(summary->outputs, sizeof summary->outputs, "%s", outputs_commit());
 }
 
+/* ", N segment crossings" where the run's rays have majorant segments, else nothing. */
+static const char *crossings_words(const struct run_definition *run, const struct render_summary *s)
+{
+    static char words[64];
+    words[0] = '\0';
+    if (run_walks_segments(run))
+        snprintf(words, sizeof words, ", %.4g segment crossings", (double)s->crossings);
+    return words;
+}
+
 void render_report(const struct result *r, const struct render_summary *s, int quiet)
 {
     if (!quiet)
         fprintf(stderr,
                 "tracklab: %s on %s T=%.4g: %d configurations (%d in double), %.4g samples, "
-                "%.4g lookups in %.2f s (%.4g lookups/s)\n",
+                "%.4g lookups%s in %.2f s (%.4g lookups/s)\n",
                 r->run->estimator->name, r->run->profile.name, r->setup->context.transmittance,
                 s->configurations, s->double_count, (double)s->samples, (double)s->lookups,
-                s->seconds, s->seconds > 0 ? (double)s->lookups / s->seconds : 0.0);
+                crossings_words(r->run, s), s->seconds,
+                s->seconds > 0 ? (double)s->lookups / s->seconds : 0.0);
     if (s->unmeasured > 0)
         fprintf(stderr,
                 "tracklab: warning: %d configurations had samples that were not finite or ran "
@@ -468,6 +480,8 @@ void render_write_json(const char *path, const struct render_outputs *o, const s
     json_integer(&w, "unmeasured_configurations", s->unmeasured);
     json_integer(&w, "samples", (int64_t)s->samples);
     json_integer(&w, "lookups", (int64_t)s->lookups);
+    if (run_walks_segments(r->run))
+        json_integer(&w, "crossings", (int64_t)s->crossings);
     json_real(&w, "seconds", s->seconds);
     json_real(&w, "lookups_per_second", s->seconds > 0 ? (double)s->lookups / s->seconds : 0.0);
     json_outputs(&w, o, NULL);

@@ -29,6 +29,7 @@ struct render_job {
 struct render_summary {
     int configurations, unmeasured, double_count;
     uint64_t samples, lookups;
+    uint64_t crossings; /* of majorant segments, where the run's rays have them */
     double seconds;
     char outputs[4096];
 };

@@ -64,6 +64,30 @@ static double cost(const struct result *r, int i, const struct moments *m)
     return result_cost(m);
 }
 
+static double crossings(const struct result *r, int i, const struct moments *m)
+{
+    (void)r, (void)i;
+    return result_crossings(m);
+}
+
+static double crossings_variance(const struct result *r, int i, const struct moments *m)
+{
+    (void)r, (void)i;
+    return result_crossings_variance(m);
+}
+
+static double ref_crossings(const struct result *r, int i, const struct moments *m)
+{
+    (void)m;
+    return config(r, i)->reference.crossings;
+}
+
+static double ref_crossings_variance(const struct result *r, int i, const struct moments *m)
+{
+    (void)m;
+    return config(r, i)->reference.crossings_variance;
+}
+
 static double efficiency(const struct result *r, int i, const struct moments *m)
 {
     return result_efficiency(r, i, m);
@@ -191,6 +215,11 @@ static int is_image(const struct result *r)
     return r->run->rays != NULL;
 }
 
+static int walks_segments(const struct result *r)
+{
+    return run_walks_segments(r->run);
+}
+
 static int has_y(const struct result *r)
 {
     return r->run->estimator->y_param >= 0;
@@ -249,6 +278,18 @@ static const struct column table[] = {
     {"ref_cost_variance", "ref.cost_variance",
      "variance of a sample's lookups (a bound on it for walks that stop early)", COLUMN_REAL,
      ref_cost_variance, NULL},
+    {"crossings", "mc.crossings",
+     "image runs on majorant segments: segment ends crossed per sample (DDA steps)", COLUMN_REAL,
+     crossings, walks_segments},
+    {"crossings_variance", "mc.crossings_variance",
+     "image runs on majorant segments: sample variance of a sample's crossings", COLUMN_REAL,
+     crossings_variance, walks_segments},
+    {"ref_crossings", "ref.crossings",
+     "image runs on majorant segments: expected crossings per sample (core/segments.h)",
+     COLUMN_REAL, ref_crossings, walks_segments},
+    {"ref_crossings_variance", "ref.crossings_variance",
+     "image runs on majorant segments: their variance (nan where not derived: own points)",
+     COLUMN_REAL, ref_crossings_variance, walks_segments},
     {"efficiency", "mc.efficiency",
      "1 / (variance x cost); for biased estimators the variance is max(variance, N bias^2)",
      COLUMN_REAL, efficiency, NULL},

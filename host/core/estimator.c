@@ -52,7 +52,7 @@ struct segment_steps estimator_segment_steps(const struct estimator *e,
                                              const double *params, unsigned sampling)
 {
     if (!ctx->profile->segment_count || !e->segment_steps)
-        return (struct segment_steps){0.0, 0.0};
+        return (struct segment_steps){0.0, 0.0, 0.0};
     return e->segment_steps(ctx, params, sampling);
 }
 

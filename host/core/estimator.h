@@ -51,14 +51,16 @@ struct overlay {
  * leave the double range (the variance far left of the bounding line) have a log10 twin
  * that stays finite. */
 struct estimator_reference {
-    double mean;           /* the expected value (T for unbiased estimators) */
-    double variance;       /* inf where it exceeds the double range */
-    double log10_variance; /* -inf for a zero variance */
-    double log_kurtosis;   /* ln(mu4 / var^2): -inf for no variance, NaN where unknown */
-    double relsd_variance; /* predicted relative sd of the run's N-sample variance (core/run.c
-                              fills it from log_kurtosis) */
-    double cost;           /* expected lookups per sample */
-    double cost_variance;  /* the variance of a sample's lookup count, or a bound on it */
+    double mean;               /* the expected value (T for unbiased estimators) */
+    double variance;           /* inf where it exceeds the double range */
+    double log10_variance;     /* -inf for a zero variance */
+    double log_kurtosis;       /* ln(mu4 / var^2): -inf for no variance, NaN where unknown */
+    double relsd_variance;     /* predicted relative sd of the run's N-sample variance (core/run.c
+                                  fills it from log_kurtosis) */
+    double cost;               /* expected lookups per sample */
+    double cost_variance;      /* the variance of a sample's lookup count, or a bound on it */
+    double crossings;          /* expected segment ends a sample's walk crosses (0 without) */
+    double crossings_variance; /* their variance; NaN where not derived */
 };
 
 /* Flags of a configuration (FLAG_*): which side of the estimator's lines it lies on. */

@@ -8,6 +8,8 @@
 void moments_merge(struct moments *a, const struct moments *b)
 {
     a->lookups += b->lookups;
+    a->crossings += b->crossings;
+    a->crossings_squared += b->crossings_squared;
     a->nonfinite += b->nonfinite;
     a->truncated += b->truncated;
     if (b->count == 0)
@@ -35,17 +37,19 @@ void moments_merge(struct moments *a, const struct moments *b)
     a->count += b->count;
 }
 
-void moments_from_sums(struct moments *out, tl_u32 count, tl_u32 nonfinite, tl_u32 truncated,
-                       tl_u64 lookups, const double sums[4], double shift, double scale)
+void moments_from_sums(struct moments *out, const tl_chunk_counts *counts, const double sums[4],
+                       double shift, double scale)
 {
     memset(out, 0, sizeof *out);
-    out->count = count;
-    out->nonfinite = nonfinite;
-    out->truncated = truncated;
-    out->lookups = lookups;
-    if (count == 0)
+    out->count = counts->count;
+    out->nonfinite = counts->nonfinite;
+    out->truncated = counts->truncated;
+    out->lookups = counts->lookups;
+    out->crossings = counts->crossings;
+    out->crossings_squared = counts->crossings_squared;
+    if (counts->count == 0)
         return;
-    double n = count, m = sums[0] / n, m2 = m * m;
+    double n = counts->count, m = sums[0] / n, m2 = m * m;
     double c2 = sums[1] - sums[0] * m;
     double c3 = sums[2] - 3.0 * m * sums[1] + 2.0 * n * m2 * m;
     double c4 = sums[3] - 4.0 * m * sums[2] + 6.0 * m2 * sums[1] - 3.0 * n * m2 * m2;

@@ -14,7 +14,8 @@
 
 #include <stdint.h>
 
-/* One record of the partial-result format (64 bytes, little-endian on disk). */
+/* One record of the partial-result format (64 bytes, little-endian on disk; 80 with the
+ * crossings, for runs whose rays have majorant segments). */
 struct moments {
     uint64_t count;     /* samples in the statistics: finite weights */
     uint64_t lookups;   /* extinction evaluations of all samples, counted or not */
@@ -22,15 +23,17 @@ struct moments {
     uint64_t truncated; /* samples stopped at the point cap */
     double mean;        /* of the estimator's values Y (scaled, not weights) */
     double m2, m3, m4;  /* sums of (Y - mean)^k; inf or NaN where they exceed the double range */
+    uint64_t crossings; /* segment ends crossed by all samples' walks (DDA steps) */
+    uint64_t crossings_squared; /* the sum of each sample's crossings squared */
 };
 
 /* left = left merged with right (right's samples come after left's). */
 void moments_merge(struct moments *left, const struct moments *right);
 
-/* A chunk's record from its sums of d^k, d = weight - shift (the shift the kernel used, in
- * weight units), and the factor Y = scale * weight. */
-void moments_from_sums(struct moments *out, tl_u32 count, tl_u32 nonfinite, tl_u32 truncated,
-                       tl_u64 lookups, const double sums[4], double shift, double scale);
+/* A chunk's record from its counts and its sums of d^k, d = weight - shift (the shift the
+ * kernel used, in weight units), and the factor Y = scale * weight. */
+void moments_from_sums(struct moments *out, const tl_chunk_counts *counts, const double sums[4],
+                       double shift, double scale);
 
 /* The sample variance m2 / (count - 1), NaN below two samples. */
 double moments_variance(const struct moments *m);

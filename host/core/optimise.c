@@ -51,6 +51,7 @@ static void reference_of(const struct estimator *e, unsigned sampling,
 {
     ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
     ref->relsd_variance = ref->cost_variance = NAN; /* the search needs neither */
+    ref->crossings = ref->crossings_variance = NAN;
     ref->cost = e->expected_points(ctx, params, sampling);
     if (e->reference)
         e->reference(ctx, params, sampling, ref);

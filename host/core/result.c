@@ -27,6 +27,20 @@ double result_cost(const struct moments *m)
     return total > 0 ? (double)m->lookups / (double)total : NAN;
 }
 
+double result_crossings(const struct moments *m)
+{
+    uint64_t total = m->count + m->nonfinite + m->truncated;
+    return total > 0 ? (double)m->crossings / (double)total : NAN;
+}
+
+double result_crossings_variance(const struct moments *m)
+{
+    double n = (double)(m->count + m->nonfinite + m->truncated), c = (double)m->crossings;
+    if (!(n > 1.0))
+        return NAN;
+    return fmax((double)m->crossings_squared - c * c / n, 0.0) / (n - 1.0);
+}
+
 double result_relsd_variance(const struct moments *m)
 {
     double n = (double)m->count, s2 = result_variance(m);

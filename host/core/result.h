@@ -35,6 +35,9 @@ int result_measured(const struct moments *m);
 double result_mean(const struct moments *m);
 double result_variance(const struct moments *m);
 double result_cost(const struct moments *m);
+/* Segment ends crossed per sample (DDA steps), and the sample variance of a sample's count. */
+double result_crossings(const struct moments *m);
+double result_crossings_variance(const struct moments *m);
 /* From the measured central moments (as unreliable as they are where tails are heavy): the
  * relative sd of the sample variance, and the skewness of Y. */
 double result_relsd_variance(const struct moments *m);

@@ -74,6 +74,11 @@ int run_image_segmented(int majorant_grid, const char *view)
     return majorant_grid > 1 || strcmp(view, "camera") == 0;
 }
 
+int run_walks_segments(const struct run_definition *run)
+{
+    return run->rays && run_image_segmented(run->image.majorant_grid, run->image.view);
+}
+
 void run_looking(char *out, size_t size, const char *view, const char *camera)
 {
     if (strcmp(view, "camera") == 0)
@@ -136,6 +141,7 @@ static void setup_empty(const struct estimator *e, struct config_setup *c)
     struct estimator_reference *ref = &c->reference;
     ref->mean = 1.0;
     ref->variance = ref->cost = ref->cost_variance = ref->relsd_variance = 0.0;
+    ref->crossings = ref->crossings_variance = 0.0;
     ref->log10_variance = -INFINITY;
     ref->log_kurtosis = NAN;
     c->shift = 1.0;
@@ -152,6 +158,9 @@ static void closed_forms_of(const struct run_setup *s, struct config_setup *c, i
     ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
     ref->cost = c->expected_points;
     ref->cost_variance = estimator_cost_variance(e, &c->context, c->params, run->sampling);
+    struct segment_steps steps = estimator_segment_steps(e, &c->context, c->params, run->sampling);
+    ref->crossings = steps.crossings;
+    ref->crossings_variance = steps.crossings_variance;
     if (e->reference && closed_forms)
         e->reference(&c->context, c->params, run->sampling, ref);
     ref->relsd_variance = relsd_from_log_kurtosis(ref->log_kurtosis, (double)run->samples);

@@ -133,6 +133,10 @@ void run_ray_name(char *out, size_t size, const char *volume, const char *lookin
  * rays (view "camera"), which differ in length and so carry their majorants as one each. */
 int run_image_segmented(int majorant_grid, const char *view);
 
+/* Whether the run's rays carry majorant segments (an image run, run_image_segmented), whose
+ * walks the kernels count: its crossings are columns and its records hold them. */
+int run_walks_segments(const struct run_definition *run);
+
 /* How an image source looks at its volume, in words: "view +z", or "camera EYE:TARGET:FOV"
  * where its view is "camera". */
 void run_looking(char *out, size_t size, const char *view, const char *camera);

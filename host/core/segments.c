@@ -147,15 +147,29 @@ double segment_steps_total(struct segment_steps s)
 
 struct segment_steps segment_steps_through(const struct profile *p)
 {
-    return (struct segment_steps){p->segment_count, segment_rate_depth(p)};
+    return (struct segment_steps){p->segment_count, segment_rate_depth(p), 0.0};
 }
 
 struct segment_steps segment_steps_uniform(const struct profile *p)
 {
-    double crossings = 0.0;
-    for (int i = 0; i < p->segment_count; i++)
-        crossings += i * p->segment_rate[i] * segment_length(p, i);
-    return (struct segment_steps){crossings, segment_rate_depth(p)};
+    double crossings = 0.0, squares = 0.0;
+    for (int i = 0; i < p->segment_count; i++) {
+        double points = p->segment_rate[i] * segment_length(p, i); /* expected, in segment i */
+        crossings += i * points;
+        squares += (double)i * i * points;
+    }
+    return (struct segment_steps){crossings, segment_rate_depth(p), squares};
+}
+
+void segment_stopping_crossings(const double *reach, int m, struct segment_steps *out)
+{
+    double mean = 0.0, second = 0.0;
+    for (int k = 0; k < m; k++) {
+        mean += reach[k];
+        second += (2.0 * k + 1.0) * reach[k];
+    }
+    out->crossings = mean;
+    out->crossings_variance = fmax(second - mean * mean, 0.0);
 }
 
 double segment_walk_rate(const struct profile *p, int i, unsigned walk)
@@ -192,7 +206,7 @@ static struct segment_steps own_uniform_steps(const struct profile *p, unsigned 
     for (int i = 0; i < p->segment_count; i++)
         crossings += (1.0 - b[i]) + (points - 1.0) * 0.5 * (1.0 - b[i] * b[i]);
     free(b);
-    return (struct segment_steps){crossings, points};
+    return (struct segment_steps){crossings, points, NAN};
 }
 
 struct segment_steps segment_steps_own_uniform(const struct profile *p, double points)
@@ -212,21 +226,26 @@ struct segment_steps segment_steps_combs(const struct profile *p, unsigned walk,
     for (int i = 0; i < p->segment_count; i++)
         crossings += 1.0 - fmin(fmax(strata * b[i] - strata + 1.0, 0.0), 1.0);
     free(b);
-    return (struct segment_steps){combs * crossings, combs * strata};
+    return (struct segment_steps){combs * crossings, combs * strata, NAN};
 }
 
 struct segment_steps segment_steps_absorbed(const struct profile *p)
 {
-    double crossings = 0.0;
+    double *reach = malloc((size_t)p->segment_count * sizeof *reach);
+    if (!reach)
+        tl_runtime_error("out of memory for the segments' steps");
     for (int i = 0; i < p->segment_count; i++)
-        crossings += stats_of(p, i)[SEGMENT_END_T];
-    return (struct segment_steps){crossings, segment_walk_cost(p)};
+        reach[i] = stats_of(p, i)[SEGMENT_END_T];
+    struct segment_steps steps = {.placements = segment_walk_cost(p)};
+    segment_stopping_crossings(reach, p->segment_count, &steps);
+    free(reach);
+    return steps;
 }
 
 /* The absorption rate at every node of a grid split where a crosses 0 and 1 in each segment,
  * its running integral, and from them the lookups and the ends reached. */
 double segment_absorbed_walk(const struct profile *p, double (*absorption)(double, double),
-                             double *reached)
+                             struct segment_steps *reached)
 {
     int m = p->segment_count;
     double *breaks = malloc((size_t)3 * m * sizeof *breaks);
@@ -256,11 +275,11 @@ double segment_absorbed_walk(const struct profile *p, double (*absorption)(doubl
         s = segment_at(p, grid.z[k], s);
         cost += grid.weight[k] * p->segment_rate[s] * exp(-running[k]);
     }
-    *reached = 0.0;
-    for (int i = 0; i < m; i++) {
+    for (int i = 0; i < m; i++) { /* depth_to_end becomes the reach of each end */
         depth += depth_to_end[i];
-        *reached += exp(-depth);
+        depth_to_end[i] = exp(-depth);
     }
+    segment_stopping_crossings(depth_to_end, m, reached);
     free(rate_at);
     free(breaks);
     profile_grid_free(&grid);

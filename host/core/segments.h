@@ -44,13 +44,6 @@ double segment_walk_cost(const struct profile *p);
  * panel straddles a boundary, since boundaries are knots). */
 int segment_at(const struct profile *p, double z, int s);
 
-/* A walk at the segments' rates absorbed at rate absorption(mu - mu_c,i, mubar_i), with
- * kinks at most where (mu - mu_c,i) / mubar_i crosses 0 and 1 (weighted delta tracking): its
- * expected lookups int rate(z) exp(-int_0^z absorption) dz, and in *reached the expected
- * segment ends it reaches, sum_i exp(-int_0^{z_i+1} absorption). */
-double segment_absorbed_walk(const struct profile *p, double (*absorption)(double, double),
-                             double *reached);
-
 /* Whether every segment's majorant bounds mu in it. */
 int segments_bound(const struct profile *p);
 
@@ -61,10 +54,25 @@ int segments_bound(const struct profile *p);
  * rate; the cost model prices them apart, core/optimise.h). */
 struct segment_steps {
     double crossings, placements;
+    double crossings_variance; /* of a sample's crossings; NaN where not derived (own points) */
 };
 
 /* crossings + placements: every iteration. */
 double segment_steps_total(struct segment_steps s);
+
+/* A walk at the segments' rates absorbed at rate absorption(mu - mu_c,i, mubar_i), with
+ * kinks at most where (mu - mu_c,i) / mubar_i crosses 0 and 1 (weighted delta tracking): its
+ * expected lookups int rate(z) exp(-int_0^z absorption) dz, and in *reached the segment
+ * ends it reaches, their expected count sum_i exp(-int_0^{z_i+1} absorption) and its
+ * variance (segment_stopping_crossings). */
+double segment_absorbed_walk(const struct profile *p, double (*absorption)(double, double),
+                             struct segment_steps *reached);
+
+/* The crossings of a walk that stops (is absorbed): it crosses end k (from 0) of its m
+ * segments with probability reach[k], falling in k, so ends j and k both with reach[max(j,
+ * k)]: mean sum_k reach[k], second moment sum_k (2k + 1) reach[k]. Fills crossings and
+ * crossings_variance. */
+void segment_stopping_crossings(const double *reach, int m, struct segment_steps *out);
 
 /* The walk of a sample whose samples have ended is not run (tl_segment_points), and the
  * per-chunk sum of the majorant's depth (tl_process_init) is S / 1024 iterations of a
@@ -84,7 +92,11 @@ struct segment_steps segment_steps_through(const struct profile *p);
 struct segment_steps segment_steps_uniform(const struct profile *p);
 struct segment_steps segment_steps_absorbed(const struct profile *p);
 
-/* The same for an estimator's own points (tl_segment_place), `points` of them a sample (at
+/* Their variances: none through (S every sample); a compound Poisson sum for uniform
+ * points, sum_i i^2 rate_i |i|; absorbed, segment_stopping_crossings with the reach
+ * T(z_i+1). The walks of own points below leave it NaN (not derived).
+ *
+ * The same for an estimator's own points (tl_segment_place), `points` of them a sample (at
  * least 1), each independent and uniform in the majorant's depth (the power series' orders):
  * each is placed once (its depth lies below the walk's whole depth), `points` placements; a
  * point walks on from the one before where it lies beyond it, else from 0, so the end of

@@ -12,7 +12,14 @@
 #include <zlib.h>
 
 static const unsigned char MAGIC[8] = {0x89, 'T', 'L', 'P', '\r', '\n', 0x1a, '\n'};
-enum { RECORD_BYTES = 64 };
+/* A record's bytes: 64, and 80 where the run's rays have majorant segments and so the
+ * records hold their walks' crossings (older files: 64 always). */
+enum { RECORD_BYTES = 64, RECORD_BYTES_CROSSINGS = 80 };
+
+static int record_bytes(int with_crossings)
+{
+    return with_crossings ? RECORD_BYTES_CROSSINGS : RECORD_BYTES;
+}
 
 /* ---- little-endian bytes ---- */
 
@@ -61,7 +68,7 @@ static double get_f64(const unsigned char *p)
     return v;
 }
 
-static void put_record(struct bytes *b, const struct moments *m)
+static void put_record(struct bytes *b, const struct moments *m, int with_crossings)
 {
     put_u64(b, m->count, 8);
     put_u64(b, m->lookups, 8);
@@ -71,9 +78,13 @@ static void put_record(struct bytes *b, const struct moments *m)
     put_f64(b, m->m2);
     put_f64(b, m->m3);
     put_f64(b, m->m4);
+    if (with_crossings) {
+        put_u64(b, m->crossings, 8);
+        put_u64(b, m->crossings_squared, 8);
+    }
 }
 
-static void get_record(const unsigned char *p, struct moments *m)
+static void get_record(const unsigned char *p, struct moments *m, int with_crossings)
 {
     m->count = get_u64(p, 8);
     m->lookups = get_u64(p + 8, 8);
@@ -83,6 +94,8 @@ static void get_record(const unsigned char *p, struct moments *m)
     m->m2 = get_f64(p + 40);
     m->m3 = get_f64(p + 48);
     m->m4 = get_f64(p + 56);
+    m->crossings = with_crossings ? get_u64(p + 64, 8) : 0;
+    m->crossings_squared = with_crossings ? get_u64(p + 72, 8) : 0;
 }
 
 /* ---- the header ---- */
@@ -194,7 +207,7 @@ static void write_header(FILE *f, const struct run_definition *run, const struct
         json_integer(&w, NULL, (int64_t)state->snapshot_at[i]);
     json_close(&w);
     json_integer(&w, "knot_count", p->kind == TL_PROFILE_TABLE ? p->knot_count : 0);
-    json_integer(&w, "record_bytes", RECORD_BYTES);
+    json_integer(&w, "record_bytes", record_bytes(run_walks_segments(run)));
     json_string(&w, "byte_order", "little");
     if (run->rays)
         write_image(&w, run, setup);
@@ -272,14 +285,17 @@ int partial_write(const char *path, const struct run_definition *run, const stru
         put_f64(&b, p->knot_z[k]);
         put_f64(&b, p->knot_g[k]);
     }
+    int crossings = run_walks_segments(run);
     for (int i = 0; i < state->count; i++)
         for (int s = 0; s < state->shape.count; s++)
-            put_record(&b, &state->blocks[(size_t)i * (size_t)state->capacity + (size_t)s]);
+            put_record(&b, &state->blocks[(size_t)i * (size_t)state->capacity + (size_t)s],
+                       crossings);
     for (int i = 0; state->shape.has_tail && i < state->count; i++)
-        put_record(&b, &state->tail[i]);
+        put_record(&b, &state->tail[i], crossings);
     for (int s = 0; s < state->snapshots_taken; s++)
         for (int i = 0; i < state->count; i++)
-            put_record(&b, &state->snapshots[(size_t)s * (size_t)state->count + (size_t)i]);
+            put_record(&b, &state->snapshots[(size_t)s * (size_t)state->count + (size_t)i],
+                       crossings);
     if (run->rays)
         put_rays(&b, run, setup);
     put_u64(&b, crc32(0L, b.data, (uInt)b.length), 4);
@@ -348,6 +364,7 @@ static int read_file(const char *path, unsigned char **data, size_t *length)
 struct layout {
     double count, knots, slots, tail, tail_chunk, begin, end, target;
     double ray_values; /* an image run's (version 2); 0 for a plane run */
+    double record_bytes;
     const struct json_member *levels, *indices, *snapshots, *plan;
 };
 
@@ -389,6 +406,13 @@ static const char *read_layout(const struct partial *p, struct layout *l)
     if (image != (p->image != 0))
         return p->image ? "it is of format version 2 but its medium is not \"image\""
                         : "it is of format version 1 but names a medium (version 2's)";
+    l->record_bytes = RECORD_BYTES; /* older files: no crossings */
+    if (json_get(&p->header, "record_bytes") &&
+        !(whole(p, "record_bytes", RECORD_BYTES, RECORD_BYTES_CROSSINGS, &l->record_bytes) &&
+          (l->record_bytes == RECORD_BYTES || l->record_bytes == RECORD_BYTES_CROSSINGS)))
+        return "its record_bytes is neither 64 nor 80 (records with the crossings)";
+    if (l->record_bytes == RECORD_BYTES_CROSSINGS && !image)
+        return "its records hold crossings, which only an image run's have";
     l->ray_values = 0;
     if (image && !whole(p, "ray_values", 4 * l->count, PARTIAL_MAX_RAY_VALUES, &l->ray_values))
         return "its ray_values is missing or out of range (below 2 knots a ray?)";
@@ -425,6 +449,7 @@ static size_t read_body(struct partial *out, const struct layout *l, const unsig
                         size_t at)
 {
     int slots = (int)l->slots, tail = (int)l->tail, snapshots = l->snapshots->count;
+    int crossings = out->crossings, bytes = record_bytes(crossings);
     uint64_t *snapshot_at = malloc(((size_t)snapshots + 1) * sizeof *snapshot_at);
     if (!snapshot_at)
         tl_runtime_error("out of memory for a partial result");
@@ -462,13 +487,15 @@ static size_t read_body(struct partial *out, const struct layout *l, const unsig
         out->knot_g[k] = get_f64(data + at + 8);
     }
     for (int i = 0; i < out->count; i++)
-        for (int s = 0; s < slots; s++, at += RECORD_BYTES)
-            get_record(data + at, &st->blocks[(size_t)i * (size_t)st->capacity + (size_t)s]);
-    for (int i = 0; tail && i < out->count; i++, at += RECORD_BYTES)
-        get_record(data + at, &st->tail[i]);
+        for (int s = 0; s < slots; s++, at += bytes)
+            get_record(data + at, &st->blocks[(size_t)i * (size_t)st->capacity + (size_t)s],
+                       crossings);
+    for (int i = 0; tail && i < out->count; i++, at += bytes)
+        get_record(data + at, &st->tail[i], crossings);
     for (int s = 0; s < snapshots; s++)
-        for (int i = 0; i < out->count; i++, at += RECORD_BYTES)
-            get_record(data + at, &st->snapshots[(size_t)s * (size_t)out->count + (size_t)i]);
+        for (int i = 0; i < out->count; i++, at += bytes)
+            get_record(data + at, &st->snapshots[(size_t)s * (size_t)out->count + (size_t)i],
+                       crossings);
     return at;
 }
 
@@ -494,11 +521,12 @@ static int parse(const char *path, const unsigned char *data, size_t length, str
         return fault(error, size, path, why);
     out->count = (int)l.count;
     out->knot_count = (int)l.knots;
-    /* Bounded fields: the sizes fit 64 bits (2^28 configurations x 291 records x 64 bytes). */
+    out->crossings = l.record_bytes == RECORD_BYTES_CROSSINGS;
+    /* Bounded fields: the sizes fit 64 bits (2^28 configurations x 291 records x 80 bytes). */
     uint64_t records = (uint64_t)l.slots + (uint64_t)l.tail + (uint64_t)l.snapshots->count;
     uint64_t at = (16 + header_length + 7) / 8 * 8;
     uint64_t need = at + (uint64_t)l.count * 8 + (uint64_t)l.knots * 16 +
-                    (uint64_t)l.count * records * RECORD_BYTES + 4;
+                    (uint64_t)l.count * records * (uint64_t)l.record_bytes + 4;
     if (out->image)
         need += (uint64_t)l.count * 8 + (uint64_t)l.ray_values * 8;
     if (need != length)

@@ -22,7 +22,9 @@
  *     count x (K x f64 z, K x f64 g, and where S > 0: S + 1 x f64 boundaries, S x f64
  *              majorants, S x f64 controls)
  *   u32       CRC-32 (zlib's) of every byte before it
- * A record is 64 bytes: u64 count, lookups, nonfinite, truncated; f64 mean, m2, m3, m4. */
+ * A record is record_bytes (the header's) long: u64 count, lookups, nonfinite, truncated; f64
+ * mean, m2, m3, m4; and where the run's rays have majorant segments (80 bytes, where the
+ * header says so; 64 otherwise) u64 crossings and the sum of their squares, sample by sample. */
 #ifndef TL_IO_PARTIAL_H
 #define TL_IO_PARTIAL_H
 
@@ -51,6 +53,7 @@ struct partial {
     /* An image run's rays, as read (partial_run_definition checks and builds them): per
      * configuration its knot and segment counts, and ray_values doubles in the file's order. */
     int image;
+    int crossings; /* its records hold the crossings (record_bytes 80) */
     uint32_t *ray_knots, *ray_segments;
     double *ray_values;
 };

@@ -118,13 +118,18 @@ static void expected_shape(uint64_t begin, uint64_t end, struct block_shape *sha
     shape->tail_chunk = shape->has_tail ? last : 0;
 }
 
-/* A record of `samples` samples: its counts add up to them, its moments are those of its
- * count (zero when empty; a finite mean, M2 and M4 not negative or NaN otherwise; M3 and M4
- * may overflow to inf or NaN, as the merge formulas can). */
+/* A record of `samples` samples: its counts add up to them, its crossings' squares are
+ * those of whole counts (c^2 >= c each, and their sum at least (sum c)^2 / samples), its
+ * moments are those of its count (zero when empty; a finite mean, M2 and M4 not negative or
+ * NaN otherwise; M3 and M4 may overflow to inf or NaN, as the merge formulas can). */
 static int record_holds(const struct moments *m, uint64_t samples)
 {
     if (m->count > samples || m->nonfinite > samples || m->truncated > samples ||
         m->count + m->nonfinite + m->truncated != samples)
+        return 0;
+    double c = (double)m->crossings;
+    if (m->crossings_squared < m->crossings ||
+        (double)m->crossings_squared * (double)samples < c * c * (1.0 - 1e-12))
         return 0;
     if (m->count == 0)
         return m->mean == 0.0 && m->m2 == 0.0 && m->m3 == 0.0 && m->m4 == 0.0;
@@ -174,9 +179,10 @@ static void check_records(const struct partial *p, const char *name,
                               s->snapshot_at[k] - s->sample_begin))
                 fault = "a snapshot";
         if (fault)
-            tl_usage_error("partial result %s: %s of configuration %d has counts that do not add "
-                           "up to its samples or impossible moments (damaged or crafted)",
-                           name, fault, i);
+            tl_usage_error(
+                "partial result %s: %s of configuration %d has counts that do not add "
+                "up to its samples or impossible moments or crossings (damaged or crafted)",
+                name, fault, i);
     }
 }
 
@@ -349,6 +355,17 @@ static void image_definition(const struct partial *p, const char *name, struct r
         read_ray(p, name, run, i, &at, ray);
         empty += !(ray->mu_max > 0.0);
     }
+    /* Whether the records count crossings follows from the rays, checked above. */
+    int segmented = run_image_segmented(run->image.majorant_grid, run->image.view);
+    if (segmented && !p->crossings)
+        tl_usage_error("partial result %s: its rays have majorant segments, but its records lack "
+                       "their crossings (an earlier tracklab's 64-byte records): render the part "
+                       "again",
+                       name);
+    if (!segmented && p->crossings)
+        tl_usage_error("partial result %s: its records hold crossings, but its rays have no "
+                       "majorant segments (damaged or crafted)",
+                       name);
     if (empty > run->image.empty_rays)
         tl_usage_error("partial result %s: %d of its rays are empty, more than its empty_rays %d "
                        "of the whole image (damaged or crafted)",

@@ -175,7 +175,7 @@ static double weighted_delta_expected_points(const struct estimator_context *ctx
                                              const double *params, unsigned sampling)
 {
     (void)sampling;
-    double reached;
+    struct segment_steps reached;
     return ctx->profile->segment_count
                ? segment_absorbed_walk(ctx->profile, weighted_delta_kill_rate, &reached)
                : weighted_delta_cost(ctx->profile, params[0], params[1]);
@@ -187,9 +187,9 @@ static struct segment_steps weighted_delta_segment_steps(const struct estimator_
                                                          const double *params, unsigned sampling)
 {
     (void)params, (void)sampling;
-    double reached,
-        lookups = segment_absorbed_walk(ctx->profile, weighted_delta_kill_rate, &reached);
-    return (struct segment_steps){reached, lookups};
+    struct segment_steps steps;
+    steps.placements = segment_absorbed_walk(ctx->profile, weighted_delta_kill_rate, &steps);
+    return steps;
 }
 
 /* |factor| = |a| + |1 - a|, largest at one end of the range of the mu the kernel sees. */

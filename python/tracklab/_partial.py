@@ -8,7 +8,9 @@ part of one. Little-endian:
   has_tail), snapshot_count x count records, then in version 2 the rays section: count x
   (u32 K knots, u32 S segments), then ray_values f64: per configuration K z, K g and, where
   S > 0, S + 1 boundaries, S majorants, S controls; last a u32 CRC-32 of every byte before
-  it. A record: u64 count, lookups, nonfinite, truncated; f64 mean, m2, m3, m4.
+  it. A record: u64 count, lookups, nonfinite, truncated; f64 mean, m2, m3, m4; and where
+  the header's record_bytes is 80 (an image run's rays with majorant segments) u64
+  crossings and the sum of their squares.
 
 The final statistics of a configuration are its blocks folded left to right with the
 pairwise formulas, then the tail (tracklab.moments.fold).
@@ -22,7 +24,7 @@ import numpy as np
 
 from .errors import InputError
 from .metadata import typed
-from .moments import RECORD_DTYPE, Moments, fold
+from .moments import FIELDS, RECORD_DTYPE, RECORD_DTYPE_CROSSINGS, Moments, fold
 from .render import Render, index_columns
 
 MAGIC = b"\x89TLP\r\n\x1a\n"
@@ -49,9 +51,11 @@ def read_partial(path):
         knots = _whole(header["knot_count"])
         has_tail = _whole(header["has_tail"])
         snaps = [_whole(s) for s in header["snapshots"]]
-        if _whole(header.get("record_bytes", 64)) != RECORD_DTYPE.itemsize:
-            raise ValueError("record_bytes")
         image = version == 2
+        dtype = {d.itemsize: d for d in (RECORD_DTYPE, RECORD_DTYPE_CROSSINGS)}.get(
+            _whole(header.get("record_bytes", 64)))
+        if dtype is None or (dtype is RECORD_DTYPE_CROSSINGS and not image):
+            raise ValueError("record_bytes")
         ray_values = _whole(header["ray_values"]) if image else 0
         if image != (header.get("medium") == "image"):
             raise ValueError("medium")
@@ -66,7 +70,7 @@ def read_partial(path):
                          "snapshots or ray_values are out of range (damaged or crafted)")
     at = (16 + hlen + 7) // 8 * 8
     need = (at + count * 8 + knots * 16
-            + count * (slots + has_tail + len(snaps)) * RECORD_DTYPE.itemsize + 4
+            + count * (slots + has_tail + len(snaps)) * dtype.itemsize + 4
             + (count * 8 + ray_values * 8 if image else 0))
     if need != len(data):
         raise InputError(f"{path}: its length does not match its header (truncated?)")
@@ -77,8 +81,8 @@ def read_partial(path):
 
     def records(n):
         nonlocal at
-        r = np.frombuffer(data, dtype=RECORD_DTYPE, count=n, offset=at)
-        at += n * RECORD_DTYPE.itemsize
+        r = np.frombuffer(data, dtype=dtype, count=n, offset=at)
+        at += n * dtype.itemsize
         return r
 
     blocks = records(count * slots).reshape(count, slots)
@@ -119,6 +123,10 @@ def read_partial(path):
     if rays is not None:
         columns.update({"T": t, "depth": depth})
         names += ["T", "depth"]
+    if dtype is RECORD_DTYPE_CROSSINGS:
+        columns.update({"crossings": final.crossings_per_sample(),
+                        "crossings_variance": final.crossings_variance()})
+        names += ["crossings", "crossings_variance"]
     snapshots = []
     for n, rec in zip(snaps, snapshot_records):
         m = _reorder(Moments.from_records(rec), order)
@@ -163,8 +171,7 @@ def _whole(value):
 
 
 def _reorder(m, order):
-    return Moments(*(getattr(m, f)[order] for f in
-                     ("count", "lookups", "nonfinite", "truncated", "mean", "m2", "m3", "m4")))
+    return Moments(*(getattr(m, f)[order] for f in FIELDS))
 
 
 def _columns(r, m, precision, transmittance):

@@ -4,7 +4,9 @@ configurations.
 
 A record is (count, lookups, nonfinite, truncated, mean, m2, m3, m4): samples with a finite
 weight, lookups of all samples, samples whose weight was not finite, samples stopped at
-the point cap, their mean and the sums of (Y - mean)^k for k = 2, 3, 4. The merge is
+the point cap, their mean and the sums of (Y - mean)^k for k = 2, 3, 4; an image run's on
+majorant segments adds (crossings, crossings_squared), the segment ends its samples' walks
+crossed and the sum of each sample's count squared (0 in records without them). The merge is
 Pebay's (2008, eq. 3.1 and following), written in the C program's order of operations so
 that folding gives the same doubles.
 """
@@ -16,6 +18,9 @@ import numpy as np
 RECORD_DTYPE = np.dtype([("count", "<u8"), ("lookups", "<u8"), ("nonfinite", "<u8"),
                          ("truncated", "<u8"), ("mean", "<f8"), ("m2", "<f8"),
                          ("m3", "<f8"), ("m4", "<f8")])
+RECORD_DTYPE_CROSSINGS = np.dtype(RECORD_DTYPE.descr + [("crossings", "<u8"),
+                                                        ("crossings_squared", "<u8")])
+FIELDS = RECORD_DTYPE_CROSSINGS.names
 
 
 @dataclass
@@ -29,26 +34,28 @@ class Moments:
     m2: np.ndarray
     m3: np.ndarray
     m4: np.ndarray
+    crossings: np.ndarray          # uint64
+    crossings_squared: np.ndarray  # uint64
 
     @classmethod
     def empty(cls, n):
-        z = np.zeros(n, dtype=np.uint64)
-        f = np.zeros(n)
-        return cls(z.copy(), z.copy(), z.copy(), z.copy(), f.copy(), f.copy(), f.copy(),
-                   f.copy())
+        return cls(*(np.zeros(n, dtype=RECORD_DTYPE_CROSSINGS[name]) for name in FIELDS))
 
     @classmethod
     def from_records(cls, records):
-        """From a structured array of RECORD_DTYPE (any shape: taken flat)."""
+        """From a structured array of RECORD_DTYPE or RECORD_DTYPE_CROSSINGS (any shape:
+        taken flat)."""
         r = np.ascontiguousarray(records).reshape(-1)
-        return cls(*(r[name].copy() for name in RECORD_DTYPE.names))
+        return cls(*(r[name].copy() if name in r.dtype.names
+                     else np.zeros(len(r), dtype=np.uint64) for name in FIELDS))
 
     def merged(self, other):
         """self merged with other (other's samples after self's), as moments_merge."""
         a, b = self, other
         out = Moments(a.count.copy(), a.lookups + b.lookups, a.nonfinite + b.nonfinite,
                       a.truncated + b.truncated, a.mean.copy(), a.m2.copy(), a.m3.copy(),
-                      a.m4.copy())
+                      a.m4.copy(), a.crossings + b.crossings,
+                      a.crossings_squared + b.crossings_squared)
         take_b = (a.count == 0) & (b.count != 0)
         both = (a.count != 0) & (b.count != 0)
         for name in ("count", "mean", "m2", "m3", "m4"):
@@ -95,6 +102,20 @@ class Moments:
         total = (self.count + self.nonfinite + self.truncated).astype(float)
         with np.errstate(all="ignore"):
             return np.where(total > 0, self.lookups.astype(float) / total, np.nan)
+
+    def crossings_per_sample(self):
+        """Segment ends crossed per sample, over all samples (counted or not)."""
+        total = (self.count + self.nonfinite + self.truncated).astype(float)
+        with np.errstate(all="ignore"):
+            return np.where(total > 0, self.crossings.astype(float) / total, np.nan)
+
+    def crossings_variance(self):
+        """The sample variance of a sample's crossings, NaN below two samples."""
+        n = (self.count + self.nonfinite + self.truncated).astype(float)
+        c = self.crossings.astype(float)
+        with np.errstate(all="ignore"):
+            v = np.maximum(self.crossings_squared.astype(float) - c * c / n, 0.0) / (n - 1.0)
+        return np.where(n > 1.0, v, np.nan)
 
     def relsd_variance(self):
         """Relative sd of the sample variance from the measured fourth moment."""

@@ -36,6 +36,9 @@ EXR_CHANNELS = {
     "ref_cost_variance": "ref.cost_variance",
     "efficiency": "mc.efficiency", "ref_efficiency": "ref.efficiency", "bias": "mc.bias",
     "relsd_variance": "mc.relsd_variance", "skewness": "mc.skewness",
+    "T": "ref.T", "depth": "ref.depth", "crossings": "mc.crossings",
+    "crossings_variance": "mc.crossings_variance", "ref_crossings": "ref.crossings",
+    "ref_crossings_variance": "ref.crossings_variance",
 }
 CSV_COLUMNS = {exr: csv for csv, exr in EXR_CHANNELS.items()}
 CSV_COLUMNS["Y"] = "mean"

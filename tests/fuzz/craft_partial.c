@@ -71,6 +71,24 @@ static void ray_value(const struct tlp *seed, const char *name, int c, int k, do
  * grid 2 with empty rays, configuration 5 a ray that meets density. */
 static void image_classes(const struct tlp *seed)
 {
+    if (tlp_record_bytes(seed) != 80) {
+        fprintf(stderr, "craft_partial: the image seed's records are not 80 bytes (crossings)\n");
+        exit(2);
+    }
+    /* An earlier tracklab's file: the same records without their crossings. */
+    struct tlp old = copy(seed);
+    size_t records = tlp_record_count(seed), first = tlp_block_at(seed, 0, 0, TLP_COUNT);
+    for (size_t r = records; r-- > 0;)
+        tlp_remove(&old, first + r * 80 + 64, 16);
+    tlp_set_member(&old, "record_bytes", "64");
+    emit(&old, "image_records_old", "an earlier tracklab's 64-byte records");
+    tlp_free(&old);
+    member(seed, "image_record_bytes_odd", "record_bytes", "72", "neither 64 nor 80");
+    struct tlp low = copy(seed);
+    for (int c = 0; c < (int)tlp_number(seed, "count"); c++)
+        tlp_put_u64(&low, tlp_block_at(&low, c, 0, TLP_CROSSINGS_SQUARED), 0);
+    emit(&low, "image_crossings_squared_low", "impossible moments or crossings");
+    tlp_free(&low);
     member(seed, "image_grid_one", "majorant_grid", "1", "segments do not match its majorant_grid");
     member(seed, "image_grid_zero", "majorant_grid", "0", "majorant_grid or majorant_scale");
     member(seed, "image_scale_negative", "majorant_scale", "-1", "majorant_grid or majorant_scale");
@@ -164,6 +182,7 @@ int main(int argc, char **argv)
     member(&seed, "unknown_precision", "precision", "\"quad\"", "precision policy");
     member(&seed, "nan_scale", "profile_scale", "null", "profile scale");
     member(&seed, "fractional_seed", "seed", "1.5", "seed or random stream");
+    member(&seed, "plane_record_crossings", "record_bytes", "80", "which only an image run's have");
 
     /* A negative knot count with the file's length to match it: 16 bytes fewer. */
     struct tlp t = copy(&seed);

@@ -7,7 +7,6 @@
 #include <zlib.h>
 
 static const unsigned char MAGIC[8] = {0x89, 'T', 'L', 'P', '\r', '\n', 0x1a, '\n'};
-enum { RECORD = 64 };
 
 static uint64_t get(const unsigned char *p, int size)
 {
@@ -182,29 +181,49 @@ size_t tlp_index_at(const struct tlp *t, int configuration)
     return (size_t)configuration * 8;
 }
 
+/* A record's bytes: the header's record_bytes (64 in older files, 80 with crossings). */
+static size_t record(const struct tlp *t)
+{
+    double bytes = tlp_number(t, "record_bytes");
+    return bytes == 80.0 ? 80 : 64;
+}
+
 static size_t records_at(const struct tlp *t)
 {
     return field(t, "count") * 8 + field(t, "knot_count") * 16;
 }
 
+size_t tlp_record_bytes(const struct tlp *t)
+{
+    return record(t);
+}
+
+size_t tlp_record_count(const struct tlp *t)
+{
+    size_t rays = t->version == 2 ? (field(t, "count") + field(t, "ray_values")) * 8 : 0;
+    size_t start = records_at(t), end = t->body_length > rays ? t->body_length - rays : 0;
+    return end > start ? (end - start) / record(t) : 0;
+}
+
 size_t tlp_block_at(const struct tlp *t, int configuration, int slot, enum tlp_field f)
 {
     return records_at(t) +
-           ((size_t)configuration * field(t, "slot_count") + (size_t)slot) * RECORD + (size_t)f * 8;
+           ((size_t)configuration * field(t, "slot_count") + (size_t)slot) * record(t) +
+           (size_t)f * 8;
 }
 
 size_t tlp_tail_at(const struct tlp *t, int configuration, enum tlp_field f)
 {
-    return records_at(t) + field(t, "count") * field(t, "slot_count") * RECORD +
-           (size_t)configuration * RECORD + (size_t)f * 8;
+    return records_at(t) + field(t, "count") * field(t, "slot_count") * record(t) +
+           (size_t)configuration * record(t) + (size_t)f * 8;
 }
 
 size_t tlp_snapshot_at(const struct tlp *t, int snapshot, int configuration, enum tlp_field f)
 {
     size_t count = field(t, "count");
     size_t tail = field(t, "has_tail") ? count : 0;
-    return records_at(t) + (count * field(t, "slot_count") + tail) * RECORD +
-           ((size_t)snapshot * count + (size_t)configuration) * RECORD + (size_t)f * 8;
+    return records_at(t) + (count * field(t, "slot_count") + tail) * record(t) +
+           ((size_t)snapshot * count + (size_t)configuration) * record(t) + (size_t)f * 8;
 }
 
 size_t tlp_ray_counts_at(const struct tlp *t, int configuration)

@@ -39,8 +39,13 @@ enum tlp_field {
     TLP_MEAN,
     TLP_M2,
     TLP_M3,
-    TLP_M4
+    TLP_M4,
+    TLP_CROSSINGS, /* records of 80 bytes only */
+    TLP_CROSSINGS_SQUARED
 };
+/* The records of the body: their count and size. */
+size_t tlp_record_count(const struct tlp *t);
+size_t tlp_record_bytes(const struct tlp *t);
 size_t tlp_index_at(const struct tlp *t, int configuration); /* u32 index; flags at +4 */
 size_t tlp_block_at(const struct tlp *t, int configuration, int slot, enum tlp_field field);
 size_t tlp_tail_at(const struct tlp *t, int configuration, enum tlp_field field);

@@ -200,8 +200,9 @@ def t_csv_profile_custom_axes():
 
 
 def t_image_tile():
-    """An image run's tile (format version 2): the measured columns exactly, each pixel's
-    own T and depth from its ray's knots to rounding, the rays of the tile's pixels."""
+    """An image run's tile (format version 2): the measured columns exactly (the walks'
+    crossings too), each pixel's own T and depth from its ray's knots to rounding, the rays
+    of the tile's pixels."""
     stem = WORK / "image"
     testlib.render(TRACKLAB, "--volume", "cloud", "--size", "12x10", "--majorant-grid", "4",
                    "--samples", "1024", "--tile", "3:9,2:7", "--csv", f"{stem}.csv",
@@ -209,7 +210,9 @@ def t_image_tile():
     c, t = tracklab.load(f"{stem}.csv"), tracklab.load(f"{stem}.tlp")
     assert t.tile == (3, 9, 2, 7) and t.shape == (5, 6), (t.tile, t.shape)
     assert len(t.rays) == 30 and all(len(b) == len(m) + 1 > 1 for _, _, b, m, _ in t.rays)
-    for name in ("mean", "variance", "samples", "u", "v"):
+    # The crossings of its walks through the grid's segments, from the 80-byte records.
+    assert t.header["record_bytes"] == 80 and c.grid("crossings").max() > 0
+    for name in ("mean", "variance", "samples", "u", "v", "crossings", "crossings_variance"):
         assert np.array_equal(c.grid(name), t.grid(name), equal_nan=True), name
     # The same integral of mu (linear between knots) summed in another order than the C
     # program's: a sum of n positive terms rounds to within about n ulps, T = exp(-depth)
