@@ -89,7 +89,9 @@ assert run > 20, run' grid.csv table.csv && pass || fail "grid and table lookups
 
 # Parts: an image and a ray with grid lookups, split by tiles and sample ranges into partial
 # results and merged, give the one-piece rows and say "lookup: grid"; parts of the other
-# lookup are refused, and a resume of grid lookups (which would read the volume again).
+# lookup are refused. A checkpoint of grid lookups goes on, with the volume and the run's
+# options given again, to the one-piece rows (resumed, and resumed as its own checkpoint);
+# from its file alone it is refused (a partial holds no voxels), and so is another volume.
 for medium in "--volume cloud --density-scale 3 --size 6x4 --majorant-grid 4" \
     "--volume cloud --ray 0.4,0.6 --size 6x4"; do
     # shellcheck disable=SC2086 # the medium's words
@@ -110,13 +112,31 @@ for medium in "--volume cloud --density-scale 3 --size 6x4 --majorant-grid 4" \
         --partial "$WORK/table.tlp" || fail "a table lookups' part"
     expect_status 2 "does not belong with ${parts[0]}: another lookup (table, not grid)" -- \
         merge "${parts[0]}" "${parts[1]}" "$WORK/table.tlp" "${parts[3]}" --csv x.csv
-    expect_status 2 "holds grid lookups, which a resume cannot continue yet" -- \
-        render --resume "${parts[0]}" --csv x.csv
+    rm -f "$WORK/c.tlp" "$WORK/d.tlp"
+    # shellcheck disable=SC2086 # the medium's words
+    "$TRACKLAB" render -q --lookup grid $medium --samples 2048 --seed 4 \
+        --checkpoint "$WORK/c.tlp" && cp "$WORK/c.tlp" "$WORK/d.tlp" &&
+        "$TRACKLAB" render -q --lookup grid $medium --samples 3000 --seed 4 \
+            --resume "$WORK/c.tlp" --csv resumed.csv &&
+        "$TRACKLAB" render -q --lookup grid $medium --samples 3000 --seed 4 \
+            --resume "$WORK/d.tlp" --checkpoint "$WORK/d.tlp" --csv continued.csv &&
+        "$TRACKLAB" merge -q "$WORK/d.tlp" --csv checkpointed.csv &&
+        cmp -s <(csv_rows one.csv) <(csv_rows checkpointed.csv) &&
+        cmp -s <(csv_rows one.csv) <(csv_rows resumed.csv) &&
+        cmp -s <(csv_rows one.csv) <(csv_rows continued.csv) &&
+        [ "$(csv_meta resumed.csv lookup)" = grid ] && pass ||
+        fail "a checkpoint of grid lookups resumed differs from the one piece: $medium"
+    expect_status 2 "holds grid lookups, and a partial result holds no voxels: give --volume" -- \
+        render --resume "$WORK/c.tlp" --csv x.csv
+    # shellcheck disable=SC2086 # the medium's words
+    expect_status 2 "belongs to another run: another" -- \
+        render -q --lookup grid $medium --density-scale 2.5 --samples 3000 --seed 4 \
+        --resume "$WORK/c.tlp" --csv x.csv
 done
 
 # Bad input: a grid beyond the device's largest allocation dense and as bricks, the
-# option without a volume, an unknown word, checkpoints and --resume (which takes the run
-# from its file, or with --volume continues a part of table lookups).
+# option without a volume, an unknown word, and --resume (which takes the run from its
+# file, or with --volume would continue a part of table lookups with grid lookups).
 TRACKLAB_TEST_MAX_ALLOC=1000 expect_status 2 "the volume's 64x64x64 voxels need 1203084 bytes \
 on the device dense and 646020 as 8^3 bricks, beyond the largest allocation" \
     -- render --volume cloud --size 4x4 --samples 1000 --lookup grid --csv x.csv --exr x.exr
@@ -134,14 +154,12 @@ expect_status 2 "--lookup is an option of a volume's medium: give --volume" -- \
     render --profile bump --lookup grid --csv x.csv
 expect_status 2 "--lookup 'trilinear' must be one of table, grid" -- \
     render --volume cloud --lookup trilinear --csv x.csv
-expect_status 2 "--checkpoint is not available with --lookup grid yet (a resume would read" -- \
-    render --volume cloud --ray 0.5,0.5 --lookup grid --checkpoint c.tlp --csv x.csv
 expect_status 2 "takes the run from the file: drop --lookup" -- \
     render --resume "$WORK/none.tlp" --lookup grid --csv x.csv
 # With --volume a resume builds the run from the options: a part of table lookups would go
 # on with grid lookups.
 "$TRACKLAB" render -q --volume cloud --ray 0.5,0.5 --samples 2048 --partial "$WORK/part.tlp"
-expect_status 2 "--resume is not available with --lookup grid yet" -- \
-    render --volume cloud --ray 0.5,0.5 --samples 4096 --lookup grid --resume "$WORK/part.tlp" \
+expect_status 2 "belongs to another run: another lookup (table, not grid)" -- \
+    render -q --volume cloud --ray 0.5,0.5 --samples 4096 --lookup grid --resume "$WORK/part.tlp" \
     --csv x.csv
 finish

@@ -393,21 +393,14 @@ static void set_kernel_requests(struct run_request *r, const struct parsed_args 
 }
 
 /* --lookup grid: the volume's voxels for the kernels (volume_requested has checked that
- * there is a volume). */
+ * there is a volume). A run built from the options reads them itself, so it may resume a
+ * checkpoint of grid lookups: the partial's rays digest and lookup are checked against it
+ * (partial_mismatch), which tells another volume or lookup apart. */
 static void set_lookup(struct run_request *r, const struct parsed_args *args)
 {
     static const char *const lookups[] = {"table", "grid", NULL};
-    static const int resuming[] = {OPT_CHECKPOINT, OPT_RESUME};
     if (!args->value[OPT_LOOKUP] || parse_choice("--lookup", args->value[OPT_LOOKUP], lookups) == 0)
         return;
-    /* Partial results record the lookup (merge keeps them apart), but hold no voxels: a
-     * resume would have to read the volume again and check it against the rays. */
-    for (size_t i = 0; i < sizeof resuming / sizeof resuming[0]; i++)
-        if (args->value[resuming[i]])
-            tl_usage_error("%s is not available with --lookup grid yet (a resume would read the "
-                           "volume again): render --sample-range parts with --partial and merge "
-                           "them, or give --lookup table",
-                           option_name(resuming[i]));
     r->grid = volume_request_grid(args, &r->run.grid_values);
     r->run.grid = r->grid;
     r->run.grid_lookup = 1;
@@ -507,10 +500,11 @@ void run_request_resume(struct run_request *r, const struct parsed_args *args, c
     struct run_definition *run = &r->run;
     partial_run_definition(&p, path, run);
     partial_free(&p);
+    /* Partial results hold no voxels. */
     if (run->grid_lookup)
-        tl_usage_error("--resume %s holds grid lookups, which a resume cannot continue yet (it "
-                       "would read the volume again): render the rest as another --sample-range "
-                       "part and merge them",
+        tl_usage_error("--resume %s holds grid lookups, and a partial result holds no voxels: "
+                       "give --volume and the run's options again with --lookup grid, which "
+                       "read them and are checked against the file",
                        text_quoted(path));
     /* An image run's rays, those of its tile, are the request's to free. */
     r->image.rays = run->rays;
