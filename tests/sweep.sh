@@ -2,7 +2,8 @@
 # tracklab sweep: the table of estimators x majorant grids x controls on a volume's image.
 # Each row's image error and lookups against the closed forms' within 5 of their predicted
 # sd (error_z, lookups_z), its crossings of majorant segments (none on one cell, RRT's the
-# expected ones), one best row per estimator (the first of equal ones), the Markdown table, and bad input.
+# expected ones), with grid lookups too; one best row per estimator (the first of equal
+# ones), the Markdown table, and bad input.
 #   sweep.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
 cd "$WORK" || exit 1
@@ -48,9 +49,27 @@ else
     fail "equal rows: $(cat tie.csv 2>/dev/null)"
 fi
 
+# Grid lookups (trilinear in the voxels): the same rows, each within the statistics of the
+# closed forms, and the title says so.
+if "$TRACKLAB" sweep -q --volume cloud --density-scale 3 --size 8x8 --samples 4096 \
+    --majorant-grid 1,4 --control mean --estimators rrt,delta --lookup grid --csv grid.csv \
+    --out grid.md && python3 -c 'import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [(r["estimator"], r["majorant_grid"]) for r in rows] == [
+    ("rrt", "1"), ("rrt", "4"), ("delta", "1"), ("delta", "4")], rows
+for r in rows:
+    assert abs(float(r["error_z"])) < 5 and abs(float(r["lookups_z"])) < 5, r
+' grid.csv && head -n 1 grid.md | grep -q ', grid lookups$'; then
+    pass
+else
+    fail "a sweep with grid lookups: $(cat grid.csv grid.md 2>/dev/null)"
+fi
+
 expect_status 2 "sweep needs --volume" -- sweep --csv x.csv
 expect_status 2 "--majorant-grid 1,,4: give up to 16 cell counts" -- \
     sweep --volume cloud --majorant-grid 1,,4 --csv x.csv
 expect_status 2 "--control" -- sweep --volume cloud --control max --csv x.csv
 expect_status 2 "--out x.csv" -- sweep --volume cloud --out x.csv
+expect_status 2 "--lookup 'cubic' must be one of table, grid" -- \
+    sweep --volume cloud --lookup cubic --csv x.csv
 finish

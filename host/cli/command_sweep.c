@@ -246,9 +246,11 @@ int command_sweep(int argc, char **argv)
     mark_best(cases, count);
     char title[512], looking[160];
     volume_request_looking(&args, looking, sizeof looking);
-    snprintf(title, sizeof title, "Sweep of %s, %s, image %s, %s samples per ray",
+    int grid_lookup = args.value[OPT_LOOKUP] && strcmp(args.value[OPT_LOOKUP], "grid") == 0;
+    snprintf(title, sizeof title, "Sweep of %s, %s, image %s, %s samples per ray%s",
              args.value[OPT_VOLUME], looking, args.value[OPT_SIZE] ? args.value[OPT_SIZE] : "32x32",
-             args.value[OPT_SAMPLES] ? args.value[OPT_SAMPLES] : "4096");
+             args.value[OPT_SAMPLES] ? args.value[OPT_SAMPLES] : "4096",
+             grid_lookup ? ", grid lookups" : "");
     if (args.value[OPT_CSV])
         write_output(args.value[OPT_CSV], cases, count, title, 0);
     if (args.value[OPT_OUT])

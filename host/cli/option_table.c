@@ -231,7 +231,7 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "how the kernels look a volume ray's mu up: in its knots (default; exact for the\n"
      "views' axis-aligned rays) or trilinear in the voxel grid itself, as renderers do;\n"
      "the closed forms use the knots either way",
-     ON(CMD_RENDER) | ON(CMD_BENCH), NULL},
+     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_SWEEP), NULL},
     {OPT_FILTER, "--filter", 0, "trilinear|nearest",
      "how a point's density comes from the voxels: trilinear interpolation (default, as\n"
      "renderers do) or the nearest voxel (constant in each voxel's cube, jumping at its\n"
