@@ -130,7 +130,7 @@ for medium in "--volume cloud --density-scale 3 --size 6x4 --majorant-grid 4" \
         render --resume "$WORK/c.tlp" --csv x.csv
     # shellcheck disable=SC2086 # the medium's words
     expect_status 2 "belongs to another run: another" -- \
-        render -q --lookup grid $medium --density-scale 2.5 --samples 3000 --seed 4 \
+        render --lookup grid $medium --density-scale 2.5 --samples 3000 --seed 4 \
         --resume "$WORK/c.tlp" --csv x.csv
 done
 
@@ -157,9 +157,9 @@ expect_status 2 "--lookup 'trilinear' must be one of table, grid" -- \
 expect_status 2 "takes the run from the file: drop --lookup" -- \
     render --resume "$WORK/none.tlp" --lookup grid --csv x.csv
 # With --volume a resume builds the run from the options: a part of table lookups would go
-# on with grid lookups.
+# on with grid lookups (refused before the devices are named: one line, even without -q).
 "$TRACKLAB" render -q --volume cloud --ray 0.5,0.5 --samples 2048 --partial "$WORK/part.tlp"
 expect_status 2 "belongs to another run: another lookup (table, not grid)" -- \
-    render -q --volume cloud --ray 0.5,0.5 --samples 4096 --lookup grid --resume "$WORK/part.tlp" \
+    render --volume cloud --ray 0.5,0.5 --samples 4096 --lookup grid --resume "$WORK/part.tlp" \
     --csv x.csv
 finish

@@ -85,6 +85,7 @@ int command_render(int argc, char **argv)
         job.snapshots = snapshots;
     }
     render_job_plan(&job);
+    render_job_check_resume(&job);
 
     struct cl_target targets[MAX_DEVICES];
     double devices_start = monotonic_seconds();

@@ -129,38 +129,58 @@ static void catch_stop_signals(void)
 
 /* ---- resuming ---- */
 
-static void resume_state(const struct render_job *job, const struct run_setup *setup,
-                         struct run_state *state)
+void render_job_check_resume(struct render_job *job)
 {
-    struct partial p;
+    if (!job->resume || job->resumed)
+        return;
+    struct partial *p = malloc(sizeof *p);
+    if (!p)
+        tl_runtime_error("out of memory for --resume's file");
     char error[512];
-    if (partial_read(job->resume, &p, error, sizeof error) != 0)
+    if (partial_read(job->resume, p, error, sizeof error) != 0)
         tl_usage_error("--resume: %s", error);
-    const struct run_definition *run = setup->run;
+    const struct run_definition *run = &job->request->run;
     struct run_definition recorded; /* checks every field of the file against its header */
-    partial_run_definition(&p, job->resume, &recorded);
+    partial_run_definition(p, job->resume, &recorded);
     partial_run_free(&recorded);
-    const char *why = partial_mismatch(&p, run);
+    const char *why = partial_mismatch(p, run);
     const char *name = text_quoted(job->resume);
     if (why)
         tl_usage_error("--resume %s belongs to another run: %s", name, why);
-    if (p.count != setup->count || p.state.sample_begin != run->sample_begin)
+    /* The file's configurations are its tile's row by row (partial_run_definition). */
+    const struct json_member *tile = json_get(&p->header, "tile");
+    int same_tile = tile && tile->kind == JSON_ARRAY && tile->count == 4 &&
+                    tile->numbers[0] == run->tile.x0 && tile->numbers[1] == run->tile.x1 &&
+                    tile->numbers[2] == run->tile.y0 && tile->numbers[3] == run->tile.y1;
+    if (!same_tile || p->state.sample_begin != run->sample_begin)
         tl_usage_error("--resume %s holds another tile or sample range than this run", name);
-    for (int i = 0; i < p.count; i++)
-        if (p.index[i] != (uint32_t)setup->configs[i].index)
-            tl_usage_error("--resume %s holds other configurations than this run", name);
-    if (p.state.next_sample > run->sample_end)
+    if (p->state.next_sample > run->sample_end)
         tl_usage_error("--resume %s already holds %llu samples, more than --samples %llu; give "
                        "at least that many",
-                       name, (unsigned long long)p.state.next_sample,
+                       name, (unsigned long long)p->state.next_sample,
                        (unsigned long long)run->sample_end);
+    job->resumed = p;
+}
+
+static void resume_state(struct render_job *job, const struct run_setup *setup,
+                         struct run_state *state)
+{
+    render_job_check_resume(job);
+    struct partial *p = job->resumed;
+    const struct run_definition *run = setup->run;
+    for (int i = 0; i < p->count; i++)
+        if (p->count != setup->count || p->index[i] != (uint32_t)setup->configs[i].index)
+            tl_usage_error("--resume %s holds other configurations than this run",
+                           text_quoted(job->resume));
     /* The snapshots still to take: --snapshots where given, else the ones the run planned. */
     if (job->snapshot_count > 0)
-        run_state_continue(state, &p.state, run->sample_end, job->snapshots, job->snapshot_count);
+        run_state_continue(state, &p->state, run->sample_end, job->snapshots, job->snapshot_count);
     else
-        run_state_continue(state, &p.state, run->sample_end, p.snapshot_plan,
-                           p.snapshot_plan_count);
-    partial_free(&p);
+        run_state_continue(state, &p->state, run->sample_end, p->snapshot_plan,
+                           p->snapshot_plan_count);
+    partial_free(p);
+    free(p);
+    job->resumed = NULL;
 }
 
 /* ---- the run ---- */
@@ -292,7 +312,7 @@ static void report_time_split(const struct time_split *s, const struct run_setup
             rest);
 }
 
-void render_job_run(const struct render_job *job, const struct cl_target *targets, int count,
+void render_job_run(struct render_job *job, const struct cl_target *targets, int count,
                     struct render_summary *summary)
 {
     struct run_request *request = job->request;

@@ -7,6 +7,8 @@
 #include "core/result.h"
 #include "core/run_state.h"
 
+struct partial;
+
 struct render_outputs {
     const char *exr, *csv, *png, *partial, *json;
 };
@@ -17,6 +19,7 @@ struct render_job {
     const char *checkpoint;
     double checkpoint_every;
     const char *resume;
+    struct partial *resumed; /* --resume's file, read and checked by render_job_check_resume */
     const uint64_t *snapshots;
     int snapshot_count;
     const char *label; /* for progress lines */
@@ -37,12 +40,17 @@ struct render_summary {
 /* Checks and registers every output of the job before any work (usage errors). */
 void render_job_plan(const struct render_job *job);
 
+/* Reads --resume's file and checks it against the job's run (usage errors), before the
+ * devices are chosen, so that a file of another run gets one line and nothing else;
+ * render_job_run continues it. Nothing to do without --resume. */
+void render_job_check_resume(struct render_job *job);
+
 /* What render_job_run would do, printed as JSON on stdout after every check it makes
  * before running (render --dry-run); nothing is written. */
 void render_job_dry_run(const struct render_job *job, const struct cl_target *targets, int count);
 
 /* Runs the job on the devices and writes and commits its outputs. */
-void render_job_run(const struct render_job *job, const struct cl_target *targets, int count,
+void render_job_run(struct render_job *job, const struct cl_target *targets, int count,
                     struct render_summary *summary);
 
 /* The writing half, for a finished result (also merge's). */
