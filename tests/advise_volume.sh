@@ -216,4 +216,46 @@ d = json.load(open(sys.argv[1]))
 assert d["profile"].endswith(" filter nearest"), d["profile"]
 assert all(math.isfinite(e["efficiency"]) for e in d["estimators"]), d' nearest.json &&
     pass || fail "advise with --filter nearest: $(head -c 400 nearest.json)"
+
+# A camera's image: its rays differ in length, so every estimator takes its majorants from a
+# grid's cells, one cell included (scale and control searched there as on finer grids).
+# Fixed at one cell, the advice's summed variance and lookups are the closed forms of the
+# same render's rays; free, it is at least as efficient as that; --verify renders it, and
+# --mubar, which would give every ray one constant, is refused.
+camera=(--volume cloud --density-scale 4 --camera 0.5,0.5,-1.2:0.5,0.5,0.5:50 --filter nearest
+    --size 4x4)
+if "$TRACKLAB" advise -q "${camera[@]}" --cost-model 10,2,1,1 --estimators rrt --majorant-grid 1 \
+    --majorant-scale 2 --control mean --json camera_fixed.json >/dev/null &&
+    "$TRACKLAB" render -q "${camera[@]}" --majorant-grid 1 --majorant-scale 2 --control mean \
+        --samples 1024 --csv camera.csv &&
+    "$TRACKLAB" advise -q "${camera[@]}" --cost-model 10,2,1,1 --estimators rrt,delta \
+        --json camera_free.json >/dev/null &&
+    python3 -c 'import csv, json, sys
+fixed = json.load(open(sys.argv[1]))["estimators"][0]
+rows = [r for r in csv.DictReader(l for l in open(sys.argv[2]) if l[0] != "#")
+        if float(r["depth"]) > 0]
+variance = sum(float(r["ref_variance"]) for r in rows)
+lookups = sum(float(r["ref_cost"]) for r in rows)
+assert abs(fixed["variance"] - variance) <= 1e-9 * variance, (fixed["variance"], variance)
+assert abs(fixed["lookups"] - lookups) <= 1e-9 * lookups, (fixed["lookups"], lookups)
+p = fixed["parameters"]
+assert (p["majorant_grid"], p["majorant_scale"], p["control"]) == (1, 2, "mean"), p
+free = {e["estimator"]: e for e in json.load(open(sys.argv[3]))["estimators"]}
+assert free["rrt"]["efficiency"] >= fixed["efficiency"] * (1 - 1e-9), (free["rrt"], fixed)
+for e in free.values():
+    assert e["parameters"]["majorant_grid"] >= 1 and "majorant_scale" in e["parameters"], e
+' camera_fixed.json camera.csv camera_free.json; then
+    pass
+else
+    fail "advise on a camera's image: $(head -c 600 camera_free.json)"
+fi
+if "$TRACKLAB" advise -q "${camera[@]}" --cost-model 10,2,1,1 --estimators rrt,delta \
+    --budget 65536 --verify --json camera_verify.json >/dev/null 2>err.txt &&
+    python3 "$(dirname "$0")/advise_verified.py" camera_verify.json 2; then
+    pass
+else
+    fail "--verify on a camera's image: $(cat err.txt)"
+fi
+expect_status 2 "--camera: a camera's rays differ in length, so each takes mubar and mu_c" -- \
+    advise "${camera[@]}" --cost-model 10,2 --estimators rrt --mubar 3
 finish

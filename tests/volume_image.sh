@@ -116,7 +116,7 @@ for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
 done
 expect_status 2 "--camera is an option of a volume's medium: give --volume" -- \
     render --profile bump --camera 2,0.5,0.5:0.5,0.5,0.5:30 --csv x.csv
-expect_status 2 "--camera is not an option of 'tracklab advise'" -- \
+expect_status 2 "--camera needs --filter nearest" -- \
     advise --volume cloud --camera 2,0.5,0.5:0.5,0.5,0.5:30
 
 for bad in "--camera 1,2:0,0,0:30|--camera '1,2:0,0,0:30' must be EYE:TARGET:FOV" \

@@ -40,6 +40,8 @@ struct grid_choice {
     int cells;    /* cells per axis; 1: one global majorant, its mubar and mu_c constants */
     int control;  /* enum control_kind; -1: mu_c searched as a constant (one cell) or none */
     double scale; /* mubar over the grid's bound (one cell: the searched mubar's) */
+    int segments; /* the rays take mubar and mu_c from the cells' segments: on a grid above
+                     one cell, or on one cell for a camera's rays, which differ in length */
 };
 
 struct advice {

@@ -102,7 +102,7 @@ static int search_grid(const struct grid_search *g, struct advice *a, struct gri
         memcpy(best.params, best.ray_params, sizeof best.params);
         a->prediction = best;
         int control = estimator_param_index(e, "mu_c") >= 0 ? (int)kinds[k] : -1;
-        a->choice = (struct grid_choice){grid->rays.cells, control, scale};
+        a->choice = (struct grid_choice){grid->rays.cells, control, scale, 1};
         a->at_bound = scale_at_edge(g, e, scale);
     }
     return evaluations;

@@ -36,7 +36,7 @@ const char *advice_parameters(const struct advice *a)
     static char text[256];
     text[0] = '\0';
     const struct estimator *e = a->estimator;
-    if (a->on_grid && a->choice.cells > 1) /* the segments set mubar and mu_c */
+    if (a->on_grid && a->choice.segments) /* the segments set mubar and mu_c */
         snprintf(text, sizeof text, "grid %d, control %s, scale %.4g: ", a->choice.cells,
                  advice_control(a), a->choice.scale);
     else if (a->on_grid)

@@ -47,9 +47,12 @@ struct job {
 static struct job jobs[64];
 static int job_count;
 /* On a volume: the search over majorant grids (cli/advise_grid.c), when grid_on; grid_fixed
- * where --majorant-grid gives one of N > 1 cells. */
+ * where --majorant-grid gives one of N > 1 cells; grid_only where the estimators on segments
+ * are advised on the grids alone: a fixed grid, or a camera's image, whose rays differ in
+ * length, so that even one cell gives each ray its own majorant (a constant mubar in the
+ * rays' units is no choice there; one cell is then a grid searched as the others). */
 static struct grid_search grid;
-static int grid_on, grid_fixed;
+static int grid_on, grid_fixed, grid_only;
 static FILE *report;
 static int quiet;
 
@@ -337,9 +340,9 @@ static void advise_job(struct job *j, const struct advise_medium *m, const struc
     struct advice *a = &j->advice;
     a->estimator = j->e;
     a->sampling = j->request.run.sampling;
-    if (grid_fixed && j->grids) {
-        /* --majorant-grid N > 1: one global majorant is no choice; the grids' search
-         * (advise_on_grids) finds the best, from none. */
+    if (grid_only && j->grids) {
+        /* --majorant-grid N > 1, or a camera's image: one global majorant is no choice; the
+         * grids' search (advise_on_grids) finds the best, from none. */
         a->prediction = (struct prediction){.efficiency = NAN};
         a->source = "closed forms";
         snprintf(a->source_detail, sizeof a->source_detail, "closed forms");
@@ -361,7 +364,7 @@ static void advise_job(struct job *j, const struct advise_medium *m, const struc
     if (a->on_grid)
         a->choice =
             (struct grid_choice){1, estimator_param_index(j->e, "mu_c") >= 0 ? grid.control : -1,
-                                 mubar >= 0 ? a->prediction.params[mubar] / grid.bound : 1.0};
+                                 mubar >= 0 ? a->prediction.params[mubar] / grid.bound : 1.0, 0};
     a->exact = prediction_exact(&a->prediction, m);
 }
 
@@ -457,7 +460,7 @@ static void measure_configuration(struct job *j, const struct cl_target *target,
     struct estimator_context ctx = context_of(j);
     /* On a grid, the ray's segments (its parameters their depths, as predicted). */
     const struct grid_choice *choice = &j->advice.choice;
-    if (j->advice.on_grid && choice->cells > 1) {
+    if (j->advice.on_grid && choice->segments) {
         struct grid_rays *rays = grid_search_rays(&grid, choice->cells);
         grid_rays_set(rays,
                       choice->control >= 0 ? (enum control_kind)choice->control : CONTROL_NONE,
@@ -517,7 +520,7 @@ static void measure_image(struct job *j, const struct image *im, const struct cl
     char values[ESTIMATOR_MAX_PARAMS][32], samples[32], cells[16], scale[32];
     /* On a grid the segments set mubar and mu_c: the image run gets the grid, control and
      * scale instead, as a render of the recommendation would. */
-    int segmented = j->advice.on_grid && choice->cells > 1;
+    int segmented = j->advice.on_grid && choice->segments;
     for (int i = 0; i < e->param_count; i++) {
         const char *name = e->params[i].name;
         if (segmented && (i == 0 || strcmp(name, "mu_c") == 0))
@@ -773,14 +776,15 @@ static int fix_at_one_cell(const char *param, double value)
     return used;
 }
 
-/* The grids above one cell to search: --majorant-grid's where it gives N > 1, none where
- * it gives 1, else 2, 4, ... up to the finest. Returns how many. */
-static int grids_to_search(int fixed, int finest, int cells[24])
+/* The grids to search: --majorant-grid's where it gives N > 1 (or any N, from_one), none
+ * where it gives 1, else 2, 4, ... up to the finest, from 1 with from_one (a camera's image).
+ * Returns how many. */
+static int grids_to_search(int fixed, int finest, int from_one, int cells[24])
 {
     int count = 0;
-    if (fixed > 1)
+    if (fixed > 1 || (fixed == 1 && from_one))
         cells[count++] = fixed;
-    for (int n = 2; !fixed && n <= finest && count < 24; n *= 2)
+    for (int n = from_one ? 1 : 2; !fixed && n <= finest && count < 24; n *= 2)
         cells[count++] = n;
     return count;
 }
@@ -790,7 +794,7 @@ static int grids_to_search(int fixed, int finest, int cells[24])
  * on grids above one cell; then each grid's rays, for those jobs, built once from one
  * opening of the volume. The medium's rays: plain, each through its point of the view. */
 static void take_grid_options(const struct parsed_args *args, const struct profile *plain,
-                              const double *points, int count)
+                              const double *points, int count, int camera_image)
 {
     const char *cells = args->value[OPT_MAJORANT_GRID], *kind = args->value[OPT_CONTROL];
     const char *scale = args->value[OPT_MAJORANT_SCALE];
@@ -815,8 +819,9 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
     if (scale && !fix_at_one_cell("mubar", grid.scale * grid.bound))
         tl_usage_error("no estimator of --estimators takes mubar, which --majorant-scale sets: "
                        "drop it or add one that does");
-    int grid_cells[24], grid_count = grids_to_search(fixed, finest, grid_cells);
+    int grid_cells[24], grid_count = grids_to_search(fixed, finest, camera_image, grid_cells);
     grid_fixed = fixed > 1;
+    grid_only = grid_fixed || camera_image;
     grid_on = grid_count > 0;
     int on_segments = 0, searched = 0;
     for (int k = 0; k < job_count; k++) {
@@ -825,6 +830,16 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
         on_segments |= jobs[k].advice.on_grid;
         searched |= jobs[k].grids;
     }
+    if (camera_image && job_names(held_by_constants)[0])
+        tl_usage_error("--camera: a camera's rays differ in length, so each takes mubar and mu_c "
+                       "from the majorant grid's cells, which --mubar or --mu-c would fix for %s: "
+                       "drop them (--majorant-scale and --control choose the cells' values)",
+                       job_names(held_by_constants));
+    if (camera_image && job_names(held_by_scale)[0])
+        tl_usage_error("--camera: %s takes its majorant from the majorant grid's cells on a "
+                       "camera's rays, and there it needs majorants that bound mu: give "
+                       "--majorant-scale 1 or more",
+                       job_names(held_by_scale));
     if (grid_fixed && job_names(held_by_constants)[0])
         tl_usage_error("--majorant-grid %d: on a grid the segments set mubar and mu_c, which "
                        "--mubar or --mu-c fixes for %s: drop one of them",
@@ -901,9 +916,10 @@ int command_advise(int argc, char **argv)
     take_fixed_params(&args);
     struct profile ray = jobs[0].request.run.profile; /* a --ray's medium (jobs get sorted) */
     if (volume && image.count)
-        take_grid_options(&args, image.profiles, image.points, image.count);
+        take_grid_options(&args, image.profiles, image.points, image.count,
+                          args.value[OPT_CAMERA] != NULL);
     else if (volume)
-        take_grid_options(&args, &ray, point, 1);
+        take_grid_options(&args, &ray, point, 1, 0);
     const char *json = args.value[OPT_JSON], *csv = args.value[OPT_CSV];
     if (json)
         output_plan("--json", json, FORMAT_JSON);

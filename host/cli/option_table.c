@@ -242,7 +242,7 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "x,y,z) and the angle in degrees across the view (up is +y); each ray from the eye,\n"
      "cut to the volume's support; needs --filter nearest (along fanning rays trilinear\n"
      "mu is cubic between voxel planes, which no table holds exactly)",
-     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_SWEEP), NULL},
+     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_SWEEP) | ON(CMD_ADVISE), NULL},
     {OPT_CEILING, "--ceiling", 0, NULL,
      "time only the ceiling kernel (a lookup's irreducible work, every lane busy) and\n"
      "print its lookups/s; every bench prints it beside the estimator's kernel",

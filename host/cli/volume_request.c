@@ -423,22 +423,25 @@ void volume_request_grid_rays(const struct opened_volume *v, int cells, const st
     struct majorant_grid grid;
     majorant_grid_build(&grid, &v->volume, cells);
     const struct volume_view *view = &v->view;
-    *out =
-        (struct grid_rays){count, cells, view->hi[view->axis] - view->lo[view->axis], NULL, NULL};
+    *out = (struct grid_rays){count, cells, NULL, NULL, NULL};
     out->rays = allocate_rays(count, 1);
     out->cells_of = calloc((size_t)count, sizeof *out->cells_of);
-    if (!out->cells_of)
+    out->lengths = malloc((size_t)count * sizeof *out->lengths);
+    if (!out->cells_of || !out->lengths)
         tl_runtime_error("out of memory for %d rays' segments", count);
-    for (int i = 0; i < count; i++)
-        segment_ray(&v->volume, view, &grid, &plain[i], points[2 * i], points[2 * i + 1],
-                    &out->rays[i], &out->cells_of[i]);
+    for (int i = 0; i < count; i++) {
+        double u = points[2 * i], w = points[2 * i + 1];
+        struct volume_ray line = volume_view_ray(view, u, w); /* a camera's differ in length */
+        out->lengths[i] = volume_view_ray_length(view, &line);
+        segment_ray(&v->volume, view, &grid, &plain[i], u, w, &out->rays[i], &out->cells_of[i]);
+    }
     majorant_grid_free(&grid);
 }
 
 void grid_rays_set(struct grid_rays *g, enum control_kind kind, double scale)
 {
     for (int i = 0; i < g->count; i++)
-        set_segment_constants(&g->rays[i], g->cells_of[i], g->length, kind, scale);
+        set_segment_constants(&g->rays[i], g->cells_of[i], g->lengths[i], kind, scale);
 }
 
 void grid_rays_free(struct grid_rays *g)
@@ -449,6 +452,7 @@ void grid_rays_free(struct grid_rays *g)
     }
     free(g->rays);
     free(g->cells_of);
+    free(g->lengths);
     memset(g, 0, sizeof *g);
 }
 

@@ -71,7 +71,7 @@ void volume_request_global(const struct opened_volume *v, enum control_kind kind
  * gives them any control and majorant scale without building them again. */
 struct grid_rays {
     int count, cells;
-    double length;        /* the rays' world length: the profiles' unit */
+    double *lengths;      /* each ray's world length: its profile's unit */
     struct profile *rays; /* with segments */
     double **cells_of;    /* per ray, 3 per segment: the cell's max, min and mean */
 };
