@@ -11,11 +11,16 @@
  *   file's ref_cost_variance (the estimator's own count variance, or its bound for walks
  *   that stop early), exact where that is 0;
  * - crossings (segment ends per sample), where the run's rays have majorant segments: within
- *   5 sd of ref_crossings, the sd from ref_crossings_variance, exact where that is 0; where
- *   it is not derived (NaN: own points' walks) from the measured crossings_variance, but no
- *   less than half the difference: a whole count that is c but for rare other values, unseen
- *   in the sample, has a mean off c by p d and a variance of about p d^2 >= p d (d >= 1 their
- *   distance; own points cross a rarely crossed end one at a time);
+ *   5 sd of ref_crossings, the sd from the larger of ref_crossings_variance and the measured
+ *   crossings_variance, exact where both are 0. The predicted one covers rare crossings no
+ *   sample made (a delta walk absorbed once in 10^4 samples); the measured one those the
+ *   model leaves out: a float walk may round a point across a segment's end, an extra
+ *   crossing now and then (a comb's last point at the ray's end). Where the prediction is
+ *   not derived (NaN: independent uniform points, the power series' cmf orders and combs of
+ *   one point) the floor is half the difference: a whole count that is c but for rare other
+ *   values, unseen in the sample, has a mean off c by p d and a variance of about
+ *   p d^2 >= p d (d >= 1 their distance; such points cross a rarely crossed end one at a
+ *   time);
  * - means, where the sample mean is close to normal: from the closed forms, excess kurtosis
  *   below 0.01 (relsd of the sample variance below 0.1) and skewness below 0.1; without
  *   them, the same criteria on the measured fourth and third moments, and, where the
@@ -238,10 +243,10 @@ int main(int argc, char **argv)
         if (has_crossings) {
             double crossings = value(&m, mr, "crossings");
             double expected_crossings = value(&m, mr, "ref_crossings");
-            double crossings_variance = value(&m, mr, "ref_crossings_variance");
-            if (isnan(crossings_variance))
-                crossings_variance = fmax(value(&m, mr, "crossings_variance"),
-                                          0.5 * fabs(crossings - expected_crossings));
+            double predicted = value(&m, mr, "ref_crossings_variance");
+            double floor =
+                isnan(predicted) ? 0.5 * fabs(crossings - expected_crossings) : predicted;
+            double crossings_variance = fmax(value(&m, mr, "crossings_variance"), floor);
             double crossings_dev =
                 deviation(crossings, expected_crossings, sqrt(crossings_variance / n));
             s.crossings_checked++;

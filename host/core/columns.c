@@ -288,7 +288,7 @@ static const struct column table[] = {
      "image runs on majorant segments: expected crossings per sample (core/segments.h)",
      COLUMN_REAL, ref_crossings, walks_segments},
     {"ref_crossings_variance", "ref.crossings_variance",
-     "image runs on majorant segments: their variance (nan where not derived: own points)",
+     "image runs on majorant segments: their variance (nan where not derived: uniform own points)",
      COLUMN_REAL, ref_crossings_variance, walks_segments},
     {"efficiency", "mc.efficiency",
      "1 / (variance x cost); for biased estimators the variance is max(variance, N bias^2)",

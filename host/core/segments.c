@@ -215,18 +215,25 @@ struct segment_steps segment_steps_own_uniform(const struct profile *p, double p
 }
 
 struct segment_steps segment_steps_combs(const struct profile *p, unsigned walk, int strata,
-                                         double combs)
+                                         double combs, double combs_variance)
 {
     if (strata == 1)
         return own_uniform_steps(p, walk, combs);
-    double *b = malloc((size_t)p->segment_count * sizeof *b), crossings = 0.0;
-    if (!b)
+    double *reach = malloc((size_t)p->segment_count * sizeof *reach);
+    if (!reach)
         tl_runtime_error("out of memory for the segments' steps");
-    segment_ends(p, walk, b);
+    segment_ends(p, walk, reach);
+    /* A comb with offset u crosses end i where u > t_i = clamp(M b_i - M + 1, 0, 1): with
+     * probability 1 - t_i, falling in i as b_i rises, so its count is a stopping walk's. */
     for (int i = 0; i < p->segment_count; i++)
-        crossings += 1.0 - fmin(fmax(strata * b[i] - strata + 1.0, 0.0), 1.0);
-    free(b);
-    return (struct segment_steps){combs * crossings, combs * strata, NAN};
+        reach[i] = 1.0 - fmin(fmax(strata * reach[i] - strata + 1.0, 0.0), 1.0);
+    struct segment_steps comb;
+    segment_stopping_crossings(reach, p->segment_count, &comb);
+    free(reach);
+    /* Independent combs, N of them: E[N] Var[X] + Var[N] E[X]^2. */
+    return (struct segment_steps){combs * comb.crossings, combs * strata,
+                                  combs * comb.crossings_variance +
+                                      combs_variance * comb.crossings * comb.crossings};
 }
 
 struct segment_steps segment_steps_absorbed(const struct profile *p)

@@ -54,7 +54,7 @@ int segments_bound(const struct profile *p);
  * rate; the cost model prices them apart, core/optimise.h). */
 struct segment_steps {
     double crossings, placements;
-    double crossings_variance; /* of a sample's crossings; NaN where not derived (own points) */
+    double crossings_variance; /* of a sample's crossings; NaN where not derived */
 };
 
 /* crossings + placements: every iteration. */
@@ -94,7 +94,10 @@ struct segment_steps segment_steps_absorbed(const struct profile *p);
 
 /* Their variances: none through (S every sample); a compound Poisson sum for uniform
  * points, sum_i i^2 rate_i |i|; absorbed, segment_stopping_crossings with the reach
- * T(z_i+1). The walks of own points below leave it NaN (not derived).
+ * T(z_i+1). Below, combs of M >= 2 points: each comb's count is a stopping walk's too (it
+ * crosses the ends below its last point, at (M - 1 + u) / M), and the combs are
+ * independent, combs_variance the variance of their count (0 where it is fixed); the
+ * independent uniform points (and combs of one point) leave it NaN (not derived).
  *
  * The same for an estimator's own points (tl_segment_place), `points` of them a sample (at
  * least 1), each independent and uniform in the majorant's depth (the power series' orders):
@@ -113,7 +116,7 @@ struct segment_steps segment_steps_own_uniform(const struct profile *p, double p
  * comb's last and walks from 0, and combs of one point are independent uniform points.
  * combs may be an expected count (unbiased ray marching's). */
 struct segment_steps segment_steps_combs(const struct profile *p, unsigned walk, int strata,
-                                         double combs);
+                                         double combs, double combs_variance);
 
 /* Segment i's rate in a walk of TL_WALK_* (its majorant, or 1 on the support), and the
  * walk's whole depth. */

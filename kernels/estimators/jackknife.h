@@ -90,7 +90,7 @@ static struct segment_steps jackknife_segment_steps(const struct estimator_conte
                                                     const double *params, unsigned sampling)
 {
     (void)sampling;
-    return segment_steps_combs(ctx->profile, TL_jackknife_SEGMENT_WALK, (int)params[0], 2.0);
+    return segment_steps_combs(ctx->profile, TL_jackknife_SEGMENT_WALK, (int)params[0], 2.0, 0.0);
 }
 
 /* |cos| <= 1 and (X1 + X2) / 2 >= the least mu the kernel sees. */

@@ -88,7 +88,8 @@ static struct segment_steps ray_marching_segment_steps(const struct estimator_co
                                                        const double *params, unsigned sampling)
 {
     (void)sampling;
-    return segment_steps_combs(ctx->profile, TL_ray_marching_SEGMENT_WALK, (int)params[0], 1.0);
+    return segment_steps_combs(ctx->profile, TL_ray_marching_SEGMENT_WALK, (int)params[0], 1.0,
+                               0.0);
 }
 
 static double ray_marching_log_weight_bound(const struct estimator_context *ctx,

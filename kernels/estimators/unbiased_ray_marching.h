@@ -216,18 +216,24 @@ static double urm_expected_order(double stop_at_zero)
     return sum;
 }
 
-/* M (1 + K) lookups: M^2 Var[K], E[K^2] = sum_k (2k - 1) P(K >= k). */
-static double urm_cost_variance(const struct estimator_context *ctx, const double *params,
-                                unsigned sampling)
+/* Var[K], E[K^2] = sum_k (2k - 1) P(K >= k). */
+static double urm_order_variance(double stop_at_zero)
 {
-    (void)ctx, (void)sampling;
     double tail[TL_URM_MAX_ORDER + 1], mean = 0.0, square = 0.0;
-    urm_order_tail(params[1], tail);
+    urm_order_tail(stop_at_zero, tail);
     for (int k = 1; k <= TL_URM_MAX_ORDER; k++) {
         mean += tail[k];
         square += (2.0 * k - 1.0) * tail[k];
     }
-    return params[0] * params[0] * (square - mean * mean);
+    return square - mean * mean;
+}
+
+/* M (1 + K) lookups: M^2 Var[K]. */
+static double urm_cost_variance(const struct estimator_context *ctx, const double *params,
+                                unsigned sampling)
+{
+    (void)ctx, (void)sampling;
+    return params[0] * params[0] * urm_order_variance(params[1]);
 }
 
 static void urm_kernel_params(const struct estimator_context *ctx, const double *params,
@@ -260,7 +266,7 @@ static struct segment_steps urm_segment_steps(const struct estimator_context *ct
 {
     (void)sampling;
     return segment_steps_combs(ctx->profile, TL_unbiased_ray_marching_SEGMENT_WALK, (int)params[0],
-                               1.0 + urm_expected_order(params[1]));
+                               1.0 + urm_expected_order(params[1]), urm_order_variance(params[1]));
 }
 
 /* Every X_i lies in [lo, hi], the range of the mu the kernel sees, so |m_k| <= (hi - lo)^k
