@@ -293,7 +293,7 @@ static void calibrate_volume(const struct parsed_args *args, const struct estima
         model.per_lookup = fit.per_lookup;
     }
     if (walk) {
-        struct image_timing none = {.steps = {0.0, 0.0}}; /* unused: c2 known */
+        struct image_timing none = {.steps = {0.0, 0.0, 0.0}}; /* unused: c2 known */
         walk_fit(e, at_one >= 0 ? &timing[at_one] : &none, &timing[at_fine], &model);
     }
     out->model = model;

@@ -57,9 +57,14 @@ static void make_seed(int image, int y0, int y1, const char *path)
         uint64_t samples = state.sample_end - state.next_sample;
         samples = samples < TL_CHUNK_SAMPLES ? samples : TL_CHUNK_SAMPLES;
         for (int i = 0; i < setup.count; i++)
-            round[i] = (struct moments){samples - 3, 40 * samples,          2,
-                                        1,           0.05 + 0.001 * i,      0.01 * (double)samples,
-                                        1e-4,        1e-3 * (double)samples};
+            round[i] = (struct moments){.count = samples - 3,
+                                        .lookups = 40 * samples,
+                                        .nonfinite = 2,
+                                        .truncated = 1,
+                                        .mean = 0.05 + 0.001 * i,
+                                        .m2 = 0.01 * (double)samples,
+                                        .m3 = 1e-4,
+                                        .m4 = 1e-3 * (double)samples};
         run_state_push(&state, round, 1);
     }
     struct result result;
