@@ -158,9 +158,8 @@ static void closed_forms_of(const struct run_setup *s, struct config_setup *c, i
     ref->mean = ref->variance = ref->log10_variance = ref->log_kurtosis = NAN;
     ref->cost = c->expected_points;
     ref->cost_variance = estimator_cost_variance(e, &c->context, c->params, run->sampling);
-    struct segment_steps steps = estimator_segment_steps(e, &c->context, c->params, run->sampling);
-    ref->crossings = steps.crossings;
-    ref->crossings_variance = steps.crossings_variance;
+    ref->crossings = c->steps.crossings;
+    ref->crossings_variance = c->steps.crossings_variance;
     if (e->reference && closed_forms)
         e->reference(&c->context, c->params, run->sampling, ref);
     ref->relsd_variance = relsd_from_log_kurtosis(ref->log_kurtosis, (double)run->samples);
@@ -225,7 +224,12 @@ static double check_work(struct run_setup *s, int closed_forms)
         c->empty = run->rays && !(c->context.profile->mu_max > 0.0);
         if (c->empty)
             continue; /* no lookups, no closed forms */
-        c->expected_points = e->expected_points(&c->context, c->params, run->sampling);
+        /* On segments a sample's lookups are the points its walk places (core/segments.h),
+         * so one computation gives both (weighted delta tracking's is a quadrature). */
+        c->steps = estimator_segment_steps(e, &c->context, c->params, run->sampling);
+        c->expected_points = c->context.profile->segment_count && e->segment_steps
+                                 ? c->steps.placements
+                                 : e->expected_points(&c->context, c->params, run->sampling);
         double work = closed_forms && e->reference && e->closed_form_work
                           ? e->closed_form_work(&c->context, c->params, run->sampling)
                           : 0.0;

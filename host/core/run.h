@@ -75,6 +75,7 @@ struct config_setup {
     double log_scale; /* Y = exp(log_scale) * weight */
     double shift;     /* the expected weight */
     double expected_points, points_quantile;
+    struct segment_steps steps; /* its walk through majorant segments (none without them) */
     int use_double;
     double rounding_bias; /* bound on the relative bias from per-sample rounding */
     unsigned flags;       /* FLAG_* */
