@@ -2,9 +2,9 @@
  * image of a volume, each measured as an image: the error summed over its rays (the
  * variance, or for a biased estimator N (mean - T)^2, which estimates N times the N-sample
  * MSE without bias), the lookups and the segment ends crossed (DDA steps) per ray and
- * sample, and the kernel's seconds, with the
- * closed forms' error and lookups where they exist; a table in CSV and Markdown, and each
- * estimator's best (the least error x lookups). */
+ * sample, and the kernel's seconds, with the closed forms' error, lookups and crossings
+ * where they exist; a table in CSV and Markdown, and each estimator's best (the least
+ * error x lookups). */
 #include "cli/commands.h"
 
 #include "cli/arguments.h"
