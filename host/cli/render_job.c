@@ -129,31 +129,41 @@ static void catch_stop_signals(void)
 
 /* ---- resuming ---- */
 
-void render_job_check_resume(struct render_job *job)
+/* --resume's file for a run built from the options: read, checked in every field against
+ * its header, and held to the run (its medium, estimator, axes, tile and sample range). */
+static struct partial *resumed_for_options(const char *path, const struct run_definition *run)
 {
-    if (!job->resume || job->resumed)
-        return;
     struct partial *p = malloc(sizeof *p);
     if (!p)
         tl_runtime_error("out of memory for --resume's file");
     char error[512];
-    if (partial_read(job->resume, p, error, sizeof error) != 0)
+    if (partial_read(path, p, error, sizeof error) != 0)
         tl_usage_error("--resume: %s", error);
-    const struct run_definition *run = &job->request->run;
-    struct run_definition recorded; /* checks every field of the file against its header */
-    partial_run_definition(p, job->resume, &recorded);
-    partial_run_free(&recorded);
+    struct run_definition recorded;
+    partial_run_definition(p, path, &recorded);
     const char *why = partial_mismatch(p, run);
-    const char *name = text_quoted(job->resume);
+    const struct tile *t = &recorded.tile;
+    int same_part = t->x0 == run->tile.x0 && t->x1 == run->tile.x1 && t->y0 == run->tile.y0 &&
+                    t->y1 == run->tile.y1 && recorded.sample_begin == run->sample_begin;
+    partial_run_free(&recorded);
     if (why)
-        tl_usage_error("--resume %s belongs to another run: %s", name, why);
-    /* The file's configurations are its tile's row by row (partial_run_definition). */
-    const struct json_member *tile = json_get(&p->header, "tile");
-    int same_tile = tile && tile->kind == JSON_ARRAY && tile->count == 4 &&
-                    tile->numbers[0] == run->tile.x0 && tile->numbers[1] == run->tile.x1 &&
-                    tile->numbers[2] == run->tile.y0 && tile->numbers[3] == run->tile.y1;
-    if (!same_tile || p->state.sample_begin != run->sample_begin)
-        tl_usage_error("--resume %s holds another tile or sample range than this run", name);
+        tl_usage_error("--resume %s belongs to another run: %s", text_quoted(path), why);
+    if (!same_part)
+        tl_usage_error("--resume %s holds another tile or sample range than this run",
+                       text_quoted(path));
+    return p;
+}
+
+void render_job_check_resume(struct render_job *job)
+{
+    if (!job->resume || job->resumed)
+        return;
+    const struct run_definition *run = &job->request->run;
+    /* A run built from the file (run_request_resume) read it already. */
+    struct partial *p =
+        job->request->resumed ? job->request->resumed : resumed_for_options(job->resume, run);
+    job->request->resumed = NULL;
+    const char *name = text_quoted(job->resume);
     if (p->state.next_sample > run->sample_end)
         tl_usage_error("--resume %s already holds %llu samples, more than --samples %llu; give "
                        "at least that many",
@@ -168,10 +178,12 @@ static void resume_state(struct render_job *job, const struct run_setup *setup,
     render_job_check_resume(job);
     struct partial *p = job->resumed;
     const struct run_definition *run = setup->run;
-    for (int i = 0; i < p->count; i++)
-        if (p->count != setup->count || p->index[i] != (uint32_t)setup->configs[i].index)
-            tl_usage_error("--resume %s holds other configurations than this run",
-                           text_quoted(job->resume));
+    int same = p->count == setup->count;
+    for (int i = 0; same && i < p->count; i++)
+        same = p->index[i] == (uint32_t)setup->configs[i].index;
+    if (!same)
+        tl_usage_error("--resume %s holds other configurations than this run",
+                       text_quoted(job->resume));
     /* The snapshots still to take: --snapshots where given, else the ones the run planned. */
     if (job->snapshot_count > 0)
         run_state_continue(state, &p->state, run->sample_end, job->snapshots, job->snapshot_count);

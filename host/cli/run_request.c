@@ -493,13 +493,14 @@ void run_request_resume(struct run_request *r, const struct parsed_args *args, c
     }
     output_plan_input("--resume", path);
     memset(r, 0, sizeof *r);
-    struct partial p;
+    r->resumed = malloc(sizeof *r->resumed);
+    if (!r->resumed)
+        tl_runtime_error("out of memory for --resume's file");
     char error[512];
-    if (partial_read(path, &p, error, sizeof error) != 0)
+    if (partial_read(path, r->resumed, error, sizeof error) != 0)
         tl_usage_error("--resume: %s", error);
     struct run_definition *run = &r->run;
-    partial_run_definition(&p, path, run);
-    partial_free(&p);
+    partial_run_definition(r->resumed, path, run);
     /* Partial results hold no voxels. */
     if (run->grid_lookup)
         tl_usage_error("--resume %s holds grid lookups, and a partial result holds no voxels: "
@@ -541,6 +542,10 @@ void run_request_reprofile(struct run_request *r, const struct parsed_args *args
 
 void run_request_free(struct run_request *r)
 {
+    if (r->resumed)
+        partial_free(r->resumed);
+    free(r->resumed);
+    r->resumed = NULL;
     profile_free(&r->run.profile);
     image_medium_free(&r->image);
     free(r->grid);

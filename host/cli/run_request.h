@@ -9,6 +9,8 @@
 #include "cli/volume_request.h"
 #include "core/run.h"
 
+struct partial;
+
 struct run_request {
     struct run_definition run;
     struct image_medium image; /* an image run's rays (run.rays) */
@@ -17,6 +19,7 @@ struct run_request {
     struct variant_request variant;
     int fixed_chunks; /* --batch */
     int quiet, verbose;
+    struct partial *resumed; /* run_request_resume's file, read once: render continues it */
 };
 
 /* Defaults of a command: samples, transmittance, and for bench the workload. */
@@ -35,7 +38,8 @@ void run_request_build(struct run_request *r, const struct parsed_args *args,
 
 /* For render --resume FILE without --profile: the run the partial file holds, with the
  * execution options (device, kernel requests, --samples to go further) from args; an option
- * that defines the run is a usage error. */
+ * that defines the run is a usage error. The file stays in r->resumed (freed with r, unless
+ * taken). */
 void run_request_resume(struct run_request *r, const struct parsed_args *args, const char *path);
 
 /* The same for another profile and transmittance (figure), the rest as in r. */
