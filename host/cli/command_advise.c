@@ -830,12 +830,6 @@ static void take_grid_options(const struct parsed_args *args, const struct profi
         on_segments |= jobs[k].advice.on_grid;
         searched |= jobs[k].grids;
     }
-    const char *off_segments = job_names(lacks_segments);
-    if (camera_image && off_segments[0]) /* none now: every estimator runs on segments */
-        tl_usage_error("--camera: %s do%s not run on majorant segments, which a camera's rays "
-                       "need (they differ in length); give estimators that do (%s)",
-                       off_segments, strchr(off_segments, ',') ? "" : "es",
-                       estimator_segment_names());
     if (camera_image && job_names(held_by_constants)[0])
         tl_usage_error("--camera: a camera's rays differ in length, so each takes mubar and mu_c "
                        "from the majorant grid's cells, which --mubar or --mu-c would fix for %s: "
