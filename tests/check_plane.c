@@ -247,8 +247,10 @@ int main(int argc, char **argv)
             double floor =
                 isnan(predicted) ? 0.5 * fabs(crossings - expected_crossings) : predicted;
             double crossings_variance = fmax(value(&m, mr, "crossings_variance"), floor);
+            /* Crossings are counted over every sample, finite or not. */
+            double all = n + value(&m, mr, "nonfinite") + value(&m, mr, "truncated");
             double crossings_dev =
-                deviation(crossings, expected_crossings, sqrt(crossings_variance / n));
+                deviation(crossings, expected_crossings, sqrt(crossings_variance / all));
             s.crossings_checked++;
             s.worst_crossings = fmax(s.worst_crossings, crossings_dev);
             CHECK(crossings_dev < SIGMAS, "row %d: crossings %.17g, expected %.17g (%.3g sd)", row,
