@@ -209,13 +209,15 @@ static int knots_with_boundaries(const double *z, const double *mu, int n, doubl
 
 /* The plain ray (a profile of the view through (u, w), scale 1 or another) through the
  * cells of a majorant grid: *ray its profile with the cells' segments, their rates and
- * controls still 0, and *cells the bound, minorant and mean of each segment's cell (3 per
- * segment, the volume's units, malloc'd). Returns the segment count. */
+ * controls still 0, *cells the bound, minorant and mean of each segment's cell (3 per
+ * segment, the volume's units, malloc'd), and *length the ray's world length (the
+ * profile's unit; a camera's rays differ in it). Returns the segment count. */
 static int segment_ray(const struct volume *volume, const struct volume_view *view,
                        const struct majorant_grid *grid, const struct profile *plain, double u,
-                       double w, struct profile *ray, double **cells_out)
+                       double w, struct profile *ray, double **cells_out, double *length)
 {
     struct volume_ray line = volume_view_ray(view, u, w);
+    *length = volume_view_ray_length(view, &line);
     struct majorant_segment *cells;
     int m = majorant_grid_segments(grid, volume, &line, &cells);
     if (m <= 0 && !view->camera)
@@ -429,12 +431,9 @@ void volume_request_grid_rays(const struct opened_volume *v, int cells, const st
     out->lengths = malloc((size_t)count * sizeof *out->lengths);
     if (!out->cells_of || !out->lengths)
         tl_runtime_error("out of memory for %d rays' segments", count);
-    for (int i = 0; i < count; i++) {
-        double u = points[2 * i], w = points[2 * i + 1];
-        struct volume_ray line = volume_view_ray(view, u, w); /* a camera's differ in length */
-        out->lengths[i] = volume_view_ray_length(view, &line);
-        segment_ray(&v->volume, view, &grid, &plain[i], u, w, &out->rays[i], &out->cells_of[i]);
-    }
+    for (int i = 0; i < count; i++)
+        segment_ray(&v->volume, view, &grid, &plain[i], points[2 * i], points[2 * i + 1],
+                    &out->rays[i], &out->cells_of[i], &out->lengths[i]);
     majorant_grid_free(&grid);
 }
 
@@ -508,11 +507,9 @@ void volume_request_image_medium(const struct parsed_args *args, int width, int 
 #pragma omp parallel for schedule(dynamic, 16)
         for (int i = 0; i < m->count; i++) {
             struct profile plain = m->rays[i];
-            double *cells, u = (i % width + 0.5) / width, w = (i / width + 0.5) / height;
-            struct volume_ray line = volume_view_ray(&view, u, w);
-            segment_ray(&volume, &view, &grid, &plain, u, w, &m->rays[i], &cells);
-            set_segment_constants(&m->rays[i], cells, volume_view_ray_length(&view, &line), kind,
-                                  m->majorant_scale);
+            double *cells, length, u = (i % width + 0.5) / width, w = (i / width + 0.5) / height;
+            segment_ray(&volume, &view, &grid, &plain, u, w, &m->rays[i], &cells, &length);
+            set_segment_constants(&m->rays[i], cells, length, kind, m->majorant_scale);
             m->rays[i].grid_on_demand = 1; /* measured, as in image_rays */
             profile_grid_drop(&m->rays[i]);
             free(cells);
