@@ -1,5 +1,5 @@
-/* Extinction profiles mu(z) on [0, 1]: the built-in shapes, piecewise-linear tables, and a
- * volume ray's trilinear lookups in the voxel grid itself.
+/* Extinction profiles mu(z) on [0, 1]: the built-in shapes, piecewise-linear and piecewise-cubic
+ * tables, and a volume ray's trilinear lookups in the voxel grid itself.
  * tl_profile never crosses the host/device boundary: each side builds its own. */
 #ifndef TL_PROFILE_H
 #define TL_PROFILE_H
@@ -15,9 +15,10 @@
 #define TL_PROFILE_HOLE 6u
 #define TL_PROFILE_COS 7u
 #define TL_PROFILE_EXPFALL 8u
-#define TL_PROFILE_TABLE 9u /* piecewise linear through knots */
-#define TL_PROFILE_GRID 10u /* trilinear in a voxel grid along a ray's line */
-#define TL_PROFILE_KIND_COUNT 11u
+#define TL_PROFILE_TABLE 9u  /* piecewise linear through knots */
+#define TL_PROFILE_GRID 10u  /* trilinear in a voxel grid along a ray's line */
+#define TL_PROFILE_CUBIC 11u /* piecewise cubic: Bezier pieces, their control points as knots */
+#define TL_PROFILE_KIND_COUNT 12u
 
 /* The voxel grid of grid lookups, one float buffer: TL_GRID_HEADER values [n0, n1, n2,
  * layout, b0, b1, b2, filter] (whole numbers, exact in float): the box's voxel counts, the
@@ -45,7 +46,10 @@
  * profile (an image run has one per ray; each configuration names the start of its own).
  * A grid lookup's profile has three "knots": z holds the line's origin and g its direction
  * in the grid's index space (box's first voxel at 0), and g(z) is the trilinear value of
- * the grid at origin + z direction. */
+ * the grid at origin + z direction. A cubic table's 3m + 1 knots are the control polygons
+ * of its m pieces: piece j runs from z_3j to z_3j+3 with Bernstein coefficients g_3j ..
+ * g_3j+3 (consecutive pieces share an end), the two knots between them at its thirds, so
+ * that a cubic table is also a valid linear one (its control polygon). */
 typedef struct {
     tl_u32 kind;
     tl_u32 knot_count;
@@ -137,6 +141,30 @@ TL_FUNC tl_real tl_table_eval(const tl_profile *p, tl_real z)
     tl_real z0 = p->knot_z[lo], z1 = p->knot_z[lo + 1];
     tl_real t = (z - z0) / (z1 - z0);
     return p->knot_g[lo] + t * (p->knot_g[lo + 1] - p->knot_g[lo]);
+}
+
+/* g at z of a cubic table: the piece j with z_3j <= z < z_3j+3 (the last piece up to 1),
+ * found as tl_table_eval finds an interval, in Bernstein form with w = (z - z_3j) /
+ * (z_3j+3 - z_3j): every term is non-negative where the control points are. */
+TL_FUNC tl_real tl_cubic_eval(const tl_profile *p, tl_real z)
+{
+    tl_u32 pieces = (p->knot_count - 1u) / 3u, last = pieces - 1u;
+    tl_real spot = z * (tl_real)pieces;
+    tl_u32 guess = spot >= (tl_real)last ? last : spot > (tl_real)0 ? (tl_u32)spot : 0u;
+    tl_u32 lo = 0, hi = pieces;
+    if (p->knot_z[3u * guess] <= z && (guess == last || z < p->knot_z[3u * guess + 3u]))
+        lo = hi = guess;
+    while (hi - lo > 1) {
+        tl_u32 mid = (lo + hi) / 2;
+        if (p->knot_z[3u * mid] <= z)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    TL_GLOBAL const tl_real *b = p->knot_g + 3u * lo;
+    tl_real z0 = p->knot_z[3u * lo], w = (z - z0) / (p->knot_z[3u * lo + 3u] - z0);
+    tl_real v = (tl_real)1 - w;
+    return v * v * (v * b[0] + (tl_real)3 * w * b[1]) + w * w * ((tl_real)3 * v * b[2] + w * b[3]);
 }
 
 /* The bricked layout's voxel at bordered coordinates q (bricks: where the bricks start). */
@@ -250,13 +278,15 @@ TL_FUNC tl_real tl_grid_eval(const tl_profile *p, tl_real z)
  * grids clamp them into [0, 1], and their values are never used. */
 TL_FUNC tl_vreal tl_profile_eval(const tl_profile *p, tl_vreal z)
 {
-    if (p->kind != TL_PROFILE_TABLE && p->kind != TL_PROFILE_GRID)
+    if (p->kind != TL_PROFILE_TABLE && p->kind != TL_PROFILE_GRID && p->kind != TL_PROFILE_CUBIC)
         return p->scale * tl_shape_lanes(p->kind, z);
     tl_real points[TL_LANES], values[TL_LANES];
     TL_VSTORE(z, points);
     for (int i = 0; i < TL_LANES; i++) {
         tl_real at = TL_FMAX(TL_FMIN(points[i], (tl_real)1), (tl_real)0);
-        values[i] = p->kind == TL_PROFILE_GRID ? tl_grid_eval(p, at) : tl_table_eval(p, at);
+        values[i] = p->kind == TL_PROFILE_GRID    ? tl_grid_eval(p, at)
+                    : p->kind == TL_PROFILE_CUBIC ? tl_cubic_eval(p, at)
+                                                  : tl_table_eval(p, at);
     }
     return p->scale * TL_VLOAD(values);
 }

@@ -127,26 +127,31 @@ for case in "sphere|--volume sphere --size 12x10 --majorant-grid 4|another mediu
     expect_status 2 "merge: $WORK/$name.tlp does not belong with $first: $message" -- \
         merge "$first" "$WORK/$name.tlp" --csv out.csv
 done
-# The nearest-voxel filter's image through a camera in parts, and resumed from a part alone
-# (the filter and the camera come from the file): the one-piece rows.
-nearest=(render --quiet --volume cloud --size 12x10 --majorant-grid 4 --filter nearest --seed 5
-    --camera 2.2,0.9,1.6:0.5,0.5,0.5:35)
-"$TRACKLAB" "${nearest[@]}" --samples 5000 --csv "$WORK/nearest.csv" &&
-    "$TRACKLAB" "${nearest[@]}" --samples 5000 --tile 0:12,0:4 --partial "$WORK/n_a.tlp" &&
-    "$TRACKLAB" "${nearest[@]}" --samples 2048 --tile 0:12,4:10 --partial "$WORK/n_b.tlp" &&
-    "$TRACKLAB" render --quiet --resume "$WORK/n_b.tlp" --samples 5000 --partial "$WORK/n_c.tlp" ||
-    fail "render the nearest filter's parts"
-if "$TRACKLAB" merge --quiet "$WORK/n_a.tlp" "$WORK/n_c.tlp" --csv "$WORK/n_merged.csv" &&
-    same_rows "$WORK/n_merged.csv" "$WORK/nearest.csv" &&
-    csv_meta "$WORK/n_merged.csv" image_choice | grep -q ", filter nearest$"; then
-    pass
-else
-    fail "the nearest filter's image in parts differs from the one-piece run"
-fi
-"$TRACKLAB" "${nearest[@]/35/36}" --samples 5000 --tile 0:12,4:10 --partial "$WORK/n_d.tlp" ||
+# A camera's image in parts, and resumed from a part alone (the filter and the camera come
+# from the file), with each filter (trilinear rays are cubic tables there): the one-piece rows.
+for filter in nearest trilinear; do
+    camera=(render --quiet --volume cloud --size 12x10 --majorant-grid 4 --filter "$filter"
+        --seed 5 --camera 2.2,0.9,1.6:0.5,0.5,0.5:35)
+    f=${filter:0:1}
+    "$TRACKLAB" "${camera[@]}" --samples 5000 --csv "$WORK/$f.csv" &&
+        "$TRACKLAB" "${camera[@]}" --samples 5000 --tile 0:12,0:4 --partial "$WORK/${f}_a.tlp" &&
+        "$TRACKLAB" "${camera[@]}" --samples 2048 --tile 0:12,4:10 --partial "$WORK/${f}_b.tlp" &&
+        "$TRACKLAB" render --quiet --resume "$WORK/${f}_b.tlp" --samples 5000 \
+            --partial "$WORK/${f}_c.tlp" ||
+        fail "render the $filter filter's parts"
+    if "$TRACKLAB" merge --quiet "$WORK/${f}_a.tlp" "$WORK/${f}_c.tlp" --csv "$WORK/${f}_merged.csv" &&
+        same_rows "$WORK/${f}_merged.csv" "$WORK/$f.csv" &&
+        { [ "$filter" = trilinear ] ||
+            csv_meta "$WORK/${f}_merged.csv" image_choice | grep -q ", filter nearest$"; }; then
+        pass
+    else
+        fail "the $filter filter's camera image in parts differs from the one-piece run"
+    fi
+done
+"$TRACKLAB" "${camera[@]/35/36}" --samples 5000 --tile 0:12,4:10 --partial "$WORK/t_d.tlp" ||
     fail "render another camera's part"
-expect_status 2 "does not belong with $WORK/n_a.tlp: another camera (2.2,0.9,1.6:0.5,0.5,0.5:36, \
-not 2.2,0.9,1.6:0.5,0.5,0.5:35)" -- merge "$WORK/n_a.tlp" "$WORK/n_d.tlp" --csv out.csv
+expect_status 2 "does not belong with $WORK/t_a.tlp: another camera (2.2,0.9,1.6:0.5,0.5,0.5:36, \
+not 2.2,0.9,1.6:0.5,0.5,0.5:35)" -- merge "$WORK/t_a.tlp" "$WORK/t_d.tlp" --csv out.csv
 "$TRACKLAB" render --quiet --profile bump --size 12x10 --samples 5000 --partial "$WORK/plane.tlp" ||
     fail "render a plane's part"
 # The format's version: 2 for an image run's file (its rays), still 1 for a plane's.

@@ -101,6 +101,49 @@ static void test_split_grid(void)
     profile_free(&zigzag);
 }
 
+/* A cubic table (kernels/tl_profile.h): the hump 9 w (1 - w) as one Bezier piece with control
+ * points 0, 3, 3, 0, then the line 3 w up from 0 as a second piece (control points 0, 1, 2, 3)
+ * over [0.5, 1] with the hump on [0, 0.5]. Hump on [0, 1]: int = 3/2, int g^2 = 81/30, its top
+ * 9/4 at the turn 1/2, which the extrema and the panels' split hold exactly. */
+static void test_cubic_table(void)
+{
+    double z[4] = {0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0}, g[4] = {0.0, 3.0, 3.0, 0.0};
+    struct profile hump;
+    profile_from_table(&hump, TL_PROFILE_CUBIC, "hump", z, g, 4);
+    CHECK_CLOSE(hump.depth, 1.5, 1e-14);
+    CHECK_CLOSE(hump.central[2], 81.0 / 30.0 - 2.25, 1e-13);
+    CHECK(hump.mu_min == 0.0 && hump.mu_max == 2.25, "hump extrema %.17g %.17g", hump.mu_min,
+          hump.mu_max);
+    CHECK_CLOSE(profile_shape(&hump, 0.25), 9.0 * 0.25 * 0.75, 1e-15);
+    /* int |g - 1|: the hump crosses 1 twice, at (1 -+ sqrt(5) / 3) / 2, once on each side of
+     * its turn, which is a panel edge. */
+    double a = (1.0 - sqrt(5.0) / 3.0) / 2.0, b = 1.0 - a, level = 1.0;
+#define HUMP_MINUS_ONE(w) (4.5 * (w) * (w)-3.0 * (w) * (w) * (w) - (w))
+    double exact = -HUMP_MINUS_ONE(a) + (HUMP_MINUS_ONE(b) - HUMP_MINUS_ONE(a)) -
+                   (HUMP_MINUS_ONE(1.0) - HUMP_MINUS_ONE(b));
+#undef HUMP_MINUS_ONE
+    struct profile_grid split;
+    profile_grid_split(&hump, &level, 1, &split);
+    double integral = 0.0;
+    for (int k = 0; k < split.node_count; k++)
+        integral += split.weight[k] * fabs(split.g[k] - 1.0);
+    CHECK_CLOSE(integral, exact, 1e-13);
+    profile_grid_free(&split);
+    /* RRT at constant mubar and mu_c: Var = T^2 (exp(int (mu - mu_c)^2 / mubar) - 1). */
+    struct estimator_reference r = reference("rrt", &hump, 2.5, 1.2, TL_SAMPLING_TRACKING);
+    CHECK_CLOSE(r.variance, exp(-3.0) * expm1((81.0 / 30.0 - 3.0 * 1.2 + 1.2 * 1.2) / 2.5), 1e-12);
+    profile_free(&hump);
+
+    double z2[7] = {0.0, 1.0 / 6.0, 2.0 / 6.0, 0.5, 4.0 / 6.0, 5.0 / 6.0, 1.0};
+    double g2[7] = {0.0, 3.0, 3.0, 0.0, 1.0, 2.0, 3.0};
+    struct profile two;
+    profile_from_table(&two, TL_PROFILE_CUBIC, "two", z2, g2, 7);
+    CHECK_CLOSE(two.depth, 0.5 * 1.5 + 0.5 * 1.5, 1e-14);
+    CHECK(two.mu_max == 3.0, "two pieces' top %.17g", two.mu_max);
+    CHECK_CLOSE(profile_shape(&two, 0.75), 1.5, 1e-15);
+    profile_free(&two);
+}
+
 static void test_rrt(void)
 {
     struct profile c, ramp;
@@ -296,6 +339,7 @@ int main(void)
 {
     test_profile_integrals();
     test_split_grid();
+    test_cubic_table();
     test_rrt();
     test_delta();
     test_weighted_delta();

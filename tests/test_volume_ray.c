@@ -63,6 +63,13 @@ static double aligned_quadrature(const struct volume *v, const struct volume_ray
     return sum;
 }
 
+/* sum_k b[k] binom(3, k) w^k (1 - w)^(3 - k). */
+static double bernstein(const double b[4], double w)
+{
+    double v = 1 - w;
+    return v * v * v * b[0] + 3 * v * v * w * b[1] + 3 * v * w * w * b[2] + w * w * w * b[3];
+}
+
 /* A bound on the dense quadrature's error: it integrates each piece's cubic exactly except
  * in the panels where pieces join. There f = left + H(t - t_k) (jump polynomial), and the
  * 4-point rule's error on a ramp (t - t_k)_+ over a panel of width h is at most 0.00914 h^2
@@ -142,11 +149,21 @@ static void check_volume(const struct volume *v)
                 double t = pieces[i].t0 + (pieces[i].t1 - pieces[i].t0) * test_uniform(), w[3];
                 test_ray_point(&ray, t, w);
                 double lookup = volume_mu_world(v, w), cubic = cubic_piece_value(&pieces[i], t);
-                /* The same trilinear function two ways; they differ by rounding only. */
+                /* The same trilinear function three ways; they differ by rounding only. */
                 CHECK(fabs(cubic - lookup) <= 1e-11 * vmax,
                       "%s ray %d piece %d t %.17g: cubic %.17g, lookup %.17g", v->name, r, i, t,
                       cubic, lookup);
+                double bezier =
+                    bernstein(pieces[i].bezier, (t - pieces[i].t0) / (pieces[i].t1 - pieces[i].t0));
+                CHECK(fabs(bezier - lookup) <= 1e-11 * vmax,
+                      "%s ray %d piece %d t %.17g: Bernstein form %.17g, lookup %.17g", v->name, r,
+                      i, t, bezier, lookup);
             }
+            for (int k = 0; k < 4; k++)
+                CHECK(pieces[i].bezier[k] >= 0,
+                      "%s ray %d piece %d: Bernstein coefficient %d is "
+                      "%.17g",
+                      v->name, r, i, k, pieces[i].bezier[k]);
         }
         const double *dir = ray.direction;
         double norm = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);

@@ -102,13 +102,12 @@ def step_knots(dense, f, axis, first, second, along, unit):
     return np.array(z + [1.0]), np.array(mu + [values[-1]])
 
 
-def camera_ray_knots(grid, eye, target, fov, u, v, scale, with_length=False):
-    """z and mu of a pinhole camera's ray through (u, v) with the nearest-voxel filter: the
-    ray from the eye towards forward + (2u - 1) s right + (1 - 2v) s up (s = tan(fov / 2),
-    up +y, or +z where the camera looks along y), cut to the support (the active box widened
-    by one voxel) in index space, constant between crossings of the voxels' faces; z = 0 to
-    1 across the cut, mu times its world length (returned too with_length). A ray that
-    misses the support: mu = 0."""
+def camera_ray_index(grid, eye, target, fov, u, v):
+    """A pinhole camera's ray through (u, v) in the grid's index space: from the eye towards
+    forward + (2u - 1) s right + (1 - 2v) s up (s = tan(fov / 2), up +y, or +z where the camera
+    looks along y), cut to the support (the active box widened by one voxel). Returns
+    (o, d, enter, leave, world length of the cut, the active voxels as a dense array, the
+    array's first index), or None where the ray misses the support."""
     import numpy as np
 
     eye, target = np.array(eye, dtype=float), np.array(target, dtype=float)
@@ -127,26 +126,48 @@ def camera_ray_knots(grid, eye, target, fov, u, v, scale, with_length=False):
     for a in range(3):
         if d[a] == 0:
             if not box_lo[a] <= o[a] <= box_hi[a]:
-                return (np.array([0.0, 1.0]), np.zeros(2)) + ((0.0,) if with_length else ())
+                return None
             continue
         ta, tb = sorted(((box_lo[a] - o[a]) / d[a], (box_hi[a] - o[a]) / d[a]))
         enter, leave = max(enter, ta), min(leave, tb)
     if not enter < leave:
-        return (np.array([0.0, 1.0]), np.zeros(2)) + ((0.0,) if with_length else ())
+        return None
+    ilo = np.array(lo, dtype=int)
+    dense = np.zeros(np.array(hi, dtype=int) - ilo + 1, dtype=np.float32)
+    grid.copyToArray(dense, ijk=tuple(int(c) for c in ilo))
+    length = np.linalg.norm(direction) * (leave - enter)
+    return o, d, enter, leave, length, dense, ilo
+
+
+def plane_cuts(o, d, enter, leave, offset):
+    """The t in (enter, leave) where the ray crosses a plane at a whole index coordinate
+    plus offset (0: voxel centres, 0.5: voxel faces), with the ends, sorted."""
+    import numpy as np
+
     cuts = [enter, leave]
     for a in range(3):
         if d[a] == 0:
             continue
         pa, pb = sorted((o[a] + enter * d[a], o[a] + leave * d[a]))
-        for face in np.arange(math.floor(pa + 0.5) + 0.5, pb, 1.0):
-            t = (face - o[a]) / d[a]
+        for plane in np.arange(math.floor(pa + offset) + 1 - offset, pb, 1.0):
+            t = (plane - o[a]) / d[a]
             if enter < t < leave:
                 cuts.append(t)
-    cuts = np.unique(cuts)
-    ilo = np.array(lo, dtype=int)
-    dense = np.zeros(np.array(hi, dtype=int) - ilo + 1, dtype=np.float32)
-    grid.copyToArray(dense, ijk=tuple(int(c) for c in ilo))
-    length = np.linalg.norm(direction) * (leave - enter)
+    return np.unique(cuts)
+
+
+def camera_ray_knots(grid, eye, target, fov, u, v, scale, with_length=False):
+    """z and mu of a pinhole camera's ray through (u, v) (camera_ray_index) with the
+    nearest-voxel filter, constant between crossings of the voxels' faces; z = 0 to 1 across
+    the cut, mu times its world length (returned too with_length). A ray that misses the
+    support: mu = 0."""
+    import numpy as np
+
+    ray = camera_ray_index(grid, eye, target, fov, u, v)
+    if ray is None:
+        return (np.array([0.0, 1.0]), np.zeros(2)) + ((0.0,) if with_length else ())
+    o, d, enter, leave, length, dense, ilo = ray
+    cuts = plane_cuts(o, d, enter, leave, 0.5)
     values = []
     for a, b in zip(cuts[:-1], cuts[1:]):
         voxel = np.floor(o + 0.5 * (a + b) * d + 0.5).astype(int) - ilo
@@ -160,6 +181,38 @@ def camera_ray_knots(grid, eye, target, fov, u, v, scale, with_length=False):
             mu += [values[k - 1], values[k]]
     knots = (np.array(z + [1.0]), np.array(mu + [values[-1]]))
     return knots + ((length,) if with_length else ())
+
+
+def camera_ray_trilinear(grid, eye, target, fov, u, v, scale):
+    """The trilinear mu of a pinhole camera's ray through (u, v) (camera_ray_index), z = 0
+    to 1 across the cut and mu times its world length: (pieces, mu) with pieces the z where the
+    ray crosses a voxel-centre plane (with 0 and 1; mu is a cubic between consecutive ones) and
+    mu(z) for an array of z, interpolated here from the voxels; None where the ray misses the
+    support."""
+    import numpy as np
+
+    ray = camera_ray_index(grid, eye, target, fov, u, v)
+    if ray is None:
+        return None
+    o, d, enter, leave, length, dense, ilo = ray
+    cuts = plane_cuts(o, d, enter, leave, 0.0)
+    padded = np.pad(dense.astype(float), 2)  # the background around the voxels
+
+    def mu(z):
+        shape = np.shape(z)
+        t = enter + np.ravel(np.asarray(z, dtype=float)) * (leave - enter)
+        q = o[None, :] + t[:, None] * d[None, :] - ilo[None, :] + 2
+        base = np.floor(q).astype(int)
+        f = q - base
+        total = np.zeros(len(t))
+        for corner in range(8):
+            bit = np.array([corner & 1, corner >> 1 & 1, corner >> 2 & 1])
+            weight = np.prod(np.where(bit[None, :] == 1, f, 1 - f), axis=1)
+            at = base + bit[None, :]
+            total += weight * padded[at[:, 0], at[:, 1], at[:, 2]]
+        return (scale * length * total).reshape(shape)
+
+    return (cuts - enter) / (leave - enter), mu
 
 
 def read_csv_knots(text):

@@ -340,7 +340,8 @@ def run_all(work):
                    "make into a missing directory")
 
     # Rays as profiles: the built-ins and an axis-aligned grid with its own scale per axis
-    # and an offset; refused on the sheared grid, whose rays are cubic between planes.
+    # and an offset; the sheared grid's rays are cubic between planes, which no z,mu
+    # profile holds: refused.
     aligned = os.path.join(work, "aligned.vdb")
     g = random_grid("density", shape=(7, 5, 9), offset=(3, -2, 5))
     g.transform = vdb.createLinearTransform([[0.05, 0, 0, 0], [0, 0.08, 0, 0], [0, 0, 0.03, 0],
@@ -353,7 +354,7 @@ def run_all(work):
     ray_csv = os.path.join(work, "refused.csv")
     for args, wanted in (
             (["--volume", good, "--view", "+z", "--ray", "0.5,0.5"],
-             "do not run along an index axis of the grid"),
+             "cubic between voxel-centre planes"),
             (["--volume", "slab", "--view", "+z", "--ray", "0.5,1.5"],
              "U and V must lie in [0, 1]"),
             (["--volume", "slab", "--view", "z", "--ray", "0.5,0.5"],

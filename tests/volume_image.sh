@@ -100,30 +100,30 @@ for r in rows:
     fi
 done
 
-# A pinhole camera (nearest voxels: along its fanning rays trilinear mu is cubic): every
-# estimator's image against its closed forms or T; rays that miss the volume are empty.
+# A pinhole camera, the filters in turn by estimator (along its fanning rays trilinear mu
+# is cubic between voxel-centre planes, nearest voxels a step): every estimator's image against
+# its closed forms or T; rays that miss the volume are empty.
+turn=0
 for estimator in $("$TRACKLAB" estimators | awk '/^[^ ]/ { print $1 }'); do
+    filter=$([ $((turn++ % 2)) -eq 0 ] && echo trilinear || echo nearest)
     if "$TRACKLAB" render -q --estimator "$estimator" --volume cloud --density-scale 3 \
-        --camera 2.2,0.9,1.6:0.5,0.5,0.5:35 --filter nearest --size 6x6 --samples 20000 \
+        --camera 2.2,0.9,1.6:0.5,0.5,0.5:35 --filter "$filter" --size 6x6 --samples 20000 \
         --seed 9 --csv camera.csv && "$check_plane" camera.csv >check.log 2>&1 &&
         grep -q '; [1-9][0-9]* exact$' check.log &&
         [ "$(csv_meta camera.csv profile | cut -d, -f1-6)" = \
             "cloud camera 2.2,0.9,1.6:0.5,0.5,0.5:35, image 6x6" ]; then
         pass
     else
-        fail "$estimator through the camera: $(tail -n 3 check.log 2>/dev/null)"
+        fail "$estimator through the camera ($filter): $(tail -n 3 check.log 2>/dev/null)"
     fi
 done
 expect_status 2 "--camera is an option of a volume's medium: give --volume" -- \
     render --profile bump --camera 2,0.5,0.5:0.5,0.5,0.5:30 --csv x.csv
-expect_status 2 "--camera needs --filter nearest" -- \
-    advise --volume cloud --camera 2,0.5,0.5:0.5,0.5,0.5:30
 
 for bad in "--camera 1,2:0,0,0:30|--camera '1,2:0,0,0:30' must be EYE:TARGET:FOV" \
     "--camera 2,0.5,0.5:0.5,0.5,0.5:180|the angle 180 must lie between 0 and 180 degrees" \
     "--camera 1,1,1:1,1,1:30|the eye is the point it looks at" \
     "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --view +x|--camera and --view both choose the view" \
-    "--camera 2,0.5,0.5:0.5,0.5,0.5:30 --filter trilinear|--camera needs --filter nearest" \
     "--majorant-grid 1000|give 1 to 65 cells per axis" \
     "--majorant-grid 4 --estimator delta --majorant-scale 0.5|needs majorants that bound mu" \
     "--control mean --estimator delta|delta takes no control (mu_c): drop --control" \

@@ -1,7 +1,8 @@
 """An image run (render --volume without --ray: one ray per pixel) against an independent
 reference: the built-ins written as .vdb by `tracklab volumes make` and one converted to
 NanoVDB, read back with Debian's pyopenvdb; every pixel's ray computed here from the voxels
-(trilinear, and for the cloud the nearest-voxel filter too, and a pinhole camera's rays),
+(trilinear, and for the cloud the nearest-voxel filter too, and a pinhole camera's rays with
+either filter: trilinear mu is cubic along them),
 its exact transmittance against the T column, and the closed forms of scripts/reference.py
 (numpy, no code shared with the program) at the run's fixed parameters against the reference
 columns, to 1e-9; on majorant grids, each ray's segments found here from the voxels and the
@@ -19,7 +20,8 @@ import subprocess
 import sys
 import tempfile
 
-from volume_checks import Checks, camera_ray_knots, ray_knots, require_libraries
+from volume_checks import (Checks, camera_ray_index, camera_ray_knots, camera_ray_trilinear,
+                           ray_knots, require_libraries)
 
 np, vdb = require_libraries()
 TRACKLAB, CHECK_PLANE, FIXTURES, REFERENCE_PY = sys.argv[1:5]
@@ -156,40 +158,89 @@ def check_image(path, label, grid, view, scale, estimator, work, nearest=False):
           f"{worst:.2g}; {statistics.stdout.strip().splitlines()[-1] if statistics.stdout else ''}")
 
 
-def check_camera_image(path, grid, estimator, work):
-    """A pinhole camera's image (nearest voxels): every pixel's exact T against its ray
-    computed here, each ray's majorant the largest voxel times its own length (one segment
-    per ray: the rays differ in length), rays that miss the support empty, and the means
-    against the closed forms (check_plane)."""
+def cubic_profile(pieces, mu):
+    """scripts/reference.py's profile of a ray whose mu is a cubic between the pieces' ends
+    (trilinear along a camera's ray), on those ends and its uniform panels."""
+    edges = np.union1d(pieces, np.linspace(0.0, 1.0, reference.QUAD_PANELS + 1))
+    values = mu(edges)
+    return reference.Profile(mu=mu, edges=edges, mu_min=float(values.min()),
+                             mu_max=float(values.max()))
+
+
+def check_camera_image(path, grid, estimator, work, nearest, cells=None):
+    """A pinhole camera's image: every pixel's exact T against its ray computed here (for
+    the nearest voxel its steps, for trilinear interpolation its cubic pieces integrated by
+    4-point Gauss-Legendre, exact for cubics), each ray's majorant the largest voxel times its
+    own length (one segment per ray: the rays differ in length), rays that miss the support
+    empty, for trilinear rays the reference columns of scripts/reference.py on the rays'
+    cubics at each ray's own majorant and control, and the means against the closed forms
+    (check_plane). With cells, on a majorant grid of that many: every ray's pieces split
+    at the cells' ends keep its T, and the means keep to the segments' closed forms."""
     eye, target, fov, scale = (2.2, 0.9, 1.6), (0.5, 0.5, 0.5), 35.0, 3.0
     spec = ",".join(map(repr, eye)) + ":" + ",".join(map(repr, target)) + f":{fov!r}"
+    label = f"camera {spec} {'nearest' if nearest else 'trilinear'} {estimator}" + \
+        (f" grid {cells}" if cells else "")
     out = os.path.join(work, "camera.csv")
     got = run(TRACKLAB, "render", "-q", "--estimator", estimator, "--volume", path, "--camera",
-              spec, "--filter", "nearest", "--density-scale", repr(scale), "--size",
-              f"{SIZE}x{SIZE}", "--samples", str(SAMPLES), "--seed", "5", "--csv", out)
-    check(got.returncode == 0, f"camera {estimator}: exit {got.returncode}, {got.stderr}")
+              spec, *(["--filter", "nearest"] if nearest else []), "--density-scale",
+              repr(scale), "--size", f"{SIZE}x{SIZE}", "--samples", str(SAMPLES), "--seed", "5",
+              "--csv", out, *(["--majorant-grid", str(cells)] if cells else []))
+    check(got.returncode == 0, f"{label}: exit {got.returncode}, {got.stderr}")
     if got.returncode != 0:
         return
     meta, rows = read_run(out)
     top = scale * grid.evalMinMax()[1]
-    empty = 0
+    e = reference.ESTIMATORS[estimator]
+    names = [e.x.name] + ([e.y.name] if e.y else [])
+    nodes, weights = np.polynomial.legendre.leggauss(4)
+    empty, compared, worst = 0, 0, 0.0
     for row in rows:
         u, v = float(row["u"]), float(row["v"])
-        z, mu, length = camera_ray_knots(grid, eye, target, fov, u, v, scale, with_length=True)
-        depth = float(np.sum(0.5 * (mu[1:] + mu[:-1]) * np.diff(z)))
+        where = f"{label} pixel ({row['ix']}, {row['iy']})"
+        if nearest:
+            z, mu, length = camera_ray_knots(grid, eye, target, fov, u, v, scale,
+                                             with_length=True)
+            depth = float(np.sum(0.5 * (mu[1:] + mu[:-1]) * np.diff(z)))
+            cubic = None
+        else:
+            cubic = camera_ray_trilinear(grid, eye, target, fov, u, v, scale)
+            depth, length = 0.0, 0.0
+            if cubic is not None:
+                pieces, mu = cubic
+                a, b = pieces[:-1, None], pieces[1:, None]
+                z = 0.5 * (a + b) + 0.5 * (b - a) * nodes[None, :]
+                depth = math.fsum((0.5 * (b - a) * weights[None, :] *
+                                   mu(z.ravel()).reshape(z.shape)).ravel())
+                length = camera_ray_index(grid, eye, target, fov, u, v)[4]
         empty += depth == 0.0
         check(close(float(row["T"]), math.exp(-depth)),
-              f"camera pixel ({row['ix']}, {row['iy']}): T {row['T']}, exact {math.exp(-depth)!r}")
-        if depth > 0.0 and "mubar" in row:
+              f"{where}: T {row['T']}, exact {math.exp(-depth)!r}")
+        if depth > 0.0 and "mubar" in row and not cells:
             check(close(float(row["mubar"]), top * length),
-                  f"camera pixel ({row['ix']}, {row['iy']}): mubar {row['mubar']}, the largest "
-                  f"voxel times the ray's length {top * length!r}")
+                  f"{where}: mubar {row['mubar']}, the largest voxel times the ray's length "
+                  f"{top * length!r}")
+        if cubic is None or depth == 0.0 or cells:
+            continue
+        profile = cubic_profile(*cubic)
+        x = np.array([[float(row[e.x.name])]])
+        y = np.array([[float(row[e.y.name])]]) if e.y else None
+        if e.moments is None:
+            table = reference.rrt_table(profile, x, y, SAMPLES, skewness=False)
+        else:
+            table = reference.moments_table(e, profile, x, y, SAMPLES, skewness=False)
+        for k in COMPARED:
+            ours, theirs = float(np.ravel(table[k])[0]), float(row[k])
+            check(close(theirs, ours), f"{where}: {k} {theirs!r}, reference.py {ours!r}")
+            if ours != 0.0 and not math.isnan(ours):
+                worst = max(worst, abs(theirs - ours) / abs(ours))
+        compared += 1
     check(int(meta["empty_rays"]) == empty,
-          f"camera: {meta['empty_rays']} empty rays in the metadata, {empty} here")
+          f"{label}: {meta['empty_rays']} empty rays in the metadata, {empty} here")
     statistics = run(CHECK_PLANE, out)
-    check(statistics.returncode == 0, f"camera {estimator}: the means against the closed "
+    check(statistics.returncode == 0, f"{label}: the means against the closed "
           f"forms: {(statistics.stdout + statistics.stderr)[-600:]}")
-    print(f"camera {spec} {estimator}: {len(rows)} rays ({empty} empty), T exact")
+    print(f"{label}: {len(rows)} rays ({empty} empty), T exact"
+          + (f", reference columns of {compared} rays within {worst:.2g}" if compared else ""))
 
 
 def hat_weights(edges, count):
@@ -446,7 +497,11 @@ with tempfile.TemporaryDirectory() as work:
         check_image(volumes[1][1], "cloud -x x2.0 nearest", vdb.read(volumes[1][1], "density"),
                     "-x", 2.0, estimator, work, nearest=True)
     for estimator in ("rrt", "delta"):
-        check_camera_image(volumes[1][1], vdb.read(volumes[1][1], "density"), estimator, work)
+        for nearest in (True, False):
+            check_camera_image(volumes[1][1], vdb.read(volumes[1][1], "density"), estimator,
+                               work, nearest)
+    check_camera_image(volumes[1][1], vdb.read(volumes[1][1], "density"), "rrt", work, False,
+                       cells=8)
     # Majorant grids: each ray's segments found here from the voxels (cells' bounds and
     # exact means, the cells the ray crosses) and the closed forms summed over them.
     cloud = vdb.read(volumes[1][1], "density")

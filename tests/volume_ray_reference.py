@@ -4,20 +4,28 @@ from the voxels (bilinear interpolation across the view, the voxel-centre planes
 for the nearest-voxel filter the voxel across it and its faces along it, also for a pinhole
 camera's ray) against `tracklab profile`, and the closed forms of scripts/reference.py (numpy, no code
 shared with the program) on those knots against the reference columns of `tracklab render
---volume` (tests/check_plane.c, 1e-9) for every estimator it covers; a rotated grid refused.
+--volume` (tests/check_plane.c, 1e-9) for every estimator it covers; a trilinear camera ray
+(cubic between the planes) the same way, on the cubic computed here; a rotated grid's image
+against its closed forms.
 
     python3 volume_ray_reference.py TRACKLAB CHECK_PLANE REFERENCE_PY
 """
+import importlib.util
 import math
 import os
 import subprocess
 import sys
 import tempfile
 
-from volume_checks import Checks, camera_ray_knots, ray_knots, read_csv_knots, require_libraries
+from volume_checks import (Checks, camera_ray_knots, camera_ray_trilinear, ray_knots,
+                           read_csv_knots, require_libraries)
 
 np, vdb = require_libraries()
 TRACKLAB, CHECK_PLANE, REFERENCE = sys.argv[1:4]
+sys.path.insert(0, os.path.dirname(os.path.abspath(REFERENCE)))  # its own modules
+spec = importlib.util.spec_from_file_location("reference", REFERENCE)
+reference_py = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(reference_py)
 check = Checks()
 
 
@@ -102,18 +110,65 @@ with tempfile.TemporaryDirectory() as work:
                   f"{ref.stderr[-300:]}{got.stderr[-300:]}"
                   f"{(compared.stdout + compared.stderr)[-600:] if compared else ''}")
 
+    # A pinhole camera's ray with trilinear interpolation: cubic between the voxel-centre
+    # planes, which `tracklab profile` does not write as z,mu knots; its planes against
+    # scripts/reference.py on the cubic computed here from the voxels.
+    path = os.path.join(work, "cloud.vdb")
+    eye, target, fov, u, v, scale = (2.2, 0.9, 1.6), (0.5, 0.5, 0.5), 35.0, 0.6, 0.45, 3.0
+    spec = ",".join(map(repr, eye)) + ":" + ",".join(map(repr, target)) + f":{fov!r}"
+    medium = ["--volume", path, "--camera", spec, "--ray", f"{u},{v}", "--density-scale",
+              str(scale)]
+    out = os.path.join(work, "never.csv")
+    refused = run(TRACKLAB, "profile", *medium, "--out", out)
+    check(refused.returncode == 2 and len(refused.stderr.splitlines()) == 1 and
+          "cubic between voxel-centre planes" in refused.stderr and not os.path.exists(out),
+          f"profile of a trilinear camera ray: exit {refused.returncode}, {refused.stderr}")
+    pieces, mu = camera_ray_trilinear(vdb.read(path, "density"), eye, target, fov, u, v, scale)
+    edges = np.union1d(pieces, np.linspace(0.0, 1.0, reference_py.QUAD_PANELS + 1))
+    fine = mu(np.linspace(0.0, 1.0, 200001))
+    profile = reference_py.Profile(mu=mu, edges=edges, mu_min=float(fine.min()),
+                                mu_max=float(fine.max()))
+    top = profile.mu_max
+    for estimator in ("rrt", "next-flight", "delta", "jackknife"):
+        x_option, x_range, y_option, y_range, size = PLANES[estimator]
+        e = reference_py.ESTIMATORS[estimator]
+        x = (x_range[0] * top, x_range[1] * top) if x_range else (1.0, 8.0)
+        y = (y_range[0] * top, y_range[1] * top) if y_range else None
+        width, height = (int(n) for n in size.split("x"))
+        table, _ = reference_py.plane_table(e, profile, (width, height), x, y, 20000)
+        ours = os.path.join(work, "reference.csv")
+        reference_py.write_csv(ours, e, table)
+        axes = [x_option, f"{x[0]!r}:{x[1]!r}"] + ([y_option, f"{y[0]!r}:{y[1]!r}"] if y else [])
+        plane = os.path.join(work, "plane.csv")
+        got = run(TRACKLAB, "render", "-q", "--estimator", estimator, *medium, "--size", size,
+                  "--samples", "20000", "--seed", "11", *axes, "--csv", plane)
+        compared = run(CHECK_PLANE, plane, ours) if got.returncode == 0 else None
+        check(compared is not None and compared.returncode == 0,
+              f"{estimator} on the trilinear camera ray {u},{v}: {got.stderr[-300:]}"
+              f"{(compared.stdout + compared.stderr)[-600:] if compared else ''}")
+
+    # A rotated grid: its views' rays cross the voxel-centre planes of every axis, so they
+    # are cubic tables too; the means keep to their closed forms, and no z,mu profile of them
+    # is written.
     rotated = vdb.FloatGrid()
     rotated.name = "density"
     rotated.getAccessor().setValueOn((1, 2, 3), 1.0)
+    rotated.getAccessor().setValueOn((2, 2, 3), 0.5)
     c, s = 0.1 * math.cos(0.5), 0.1 * math.sin(0.5)  # 0.5 rad about x: +z rays cross planes
     rotated.transform = vdb.createLinearTransform(
         [[0.1, 0.0, 0.0, 0.0], [0.0, c, s, 0.0], [0.0, -s, c, 0.0], [0.0, 0.0, 0.0, 1.0]])
     path = os.path.join(work, "rotated.vdb")
     vdb.write(path, grids=[rotated])
-    out = os.path.join(work, "never.csv")
-    refused = run(TRACKLAB, "render", "--volume", path, "--csv", out)
+    image = os.path.join(work, "rotated.csv")
+    rendered = run(TRACKLAB, "render", "-q", "--volume", path, "--density-scale", "40",
+                   "--size", "6x6", "--samples", "20000", "--csv", image)
+    compared = run(CHECK_PLANE, image) if rendered.returncode == 0 else None
+    check(compared is not None and compared.returncode == 0,
+          f"a rotated grid's image: exit {rendered.returncode}, {rendered.stderr[-300:]}"
+          f"{(compared.stdout + compared.stderr)[-600:] if compared else ''}")
+    refused = run(TRACKLAB, "profile", "--volume", path, "--out", out)
     check(refused.returncode == 2 and len(refused.stderr.splitlines()) == 1 and
-          "do not run along an index axis" in refused.stderr and not os.path.exists(out),
-          f"a rotated grid: exit {refused.returncode}, {refused.stderr}")
+          "cubic between voxel-centre planes" in refused.stderr and not os.path.exists(out),
+          f"profile of a rotated grid's ray: exit {refused.returncode}, {refused.stderr}")
 
 sys.exit(check.finish())

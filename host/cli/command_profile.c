@@ -24,6 +24,10 @@ int command_profile(int argc, char **argv)
     output_plan("--out", path, FORMAT_CSV);
     struct profile profile;
     volume_request_profile(&args, &profile);
+    if (profile.kind == TL_PROFILE_CUBIC)
+        tl_usage_error("profile: trilinear mu along this ray is cubic between voxel-centre "
+                       "planes (it runs along no index axis), which no z,mu table holds "
+                       "exactly; render it with --ray U,V, or give --filter nearest");
     FILE *file = fopen(output_temp(path), "w");
     if (!file)
         tl_runtime_error("--out %s: cannot write it", text_quoted(path));

@@ -240,8 +240,8 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
     {OPT_CAMERA, "--camera", 0, "EYE:TARGET:FOV",
      "a pinhole view in place of --view: the eye and the point it looks at (world\n"
      "x,y,z) and the angle in degrees across the view (up is +y); each ray from the eye,\n"
-     "cut to the volume's support; needs --filter nearest (along fanning rays trilinear\n"
-     "mu is cubic between voxel planes, which no table holds exactly)",
+     "cut to the volume's support (trilinear mu along it is cubic between voxel-centre\n"
+     "planes, held exactly as a cubic table; profile refuses to write that as z,mu)",
      ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_PROFILE) | ON(CMD_SWEEP) | ON(CMD_ADVISE), NULL},
     {OPT_CEILING, "--ceiling", 0, NULL,
      "time only the ceiling kernel (a lookup's irreducible work, every lane busy) and\n"

@@ -77,7 +77,7 @@ static void scale_profile(struct run_definition *run, double transmittance)
                        text_quoted(run->profile.name), text_number(depth), transmittance);
     if (transmittance > 0.0)
         profile_scale_to_transmittance(&run->profile, transmittance);
-    else if (run->profile.kind != TL_PROFILE_TABLE)
+    else if (!profile_is_table(&run->profile))
         tl_usage_error("--transmittance none keeps a CSV profile's values; the built-in '%s' "
                        "needs a transmittance between 0 and 1",
                        run->profile.name);
@@ -331,7 +331,8 @@ static void build_image_run(struct run_request *r, const struct parsed_args *arg
              args->value[OPT_VOLUME], looking, width, height, (m->densest % width + 0.5) / width,
              (m->densest / width + 0.5) / height);
     /* The run's own profile, which the metadata describes, is the densest ray's. */
-    profile_from_knots(&run->profile, name, deepest->knot_z, deepest->knot_g, deepest->knot_count);
+    profile_from_table(&run->profile, deepest->kind, name, deepest->knot_z, deepest->knot_g,
+                       deepest->knot_count);
     run->plane = (struct plane){.width = width, .height = height, .has_y = 1};
     /* u left to right, v top to bottom: plane_y gives v with the y axis from 1 down to 0. */
     run->plane.x = (struct axis_range){0.0, 1.0};

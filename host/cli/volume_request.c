@@ -100,10 +100,6 @@ static void open_view(const struct parsed_args *args, struct volume *volume,
         tl_usage_error("--camera and --view both choose the view: give one of them");
     if (args->value[OPT_CAMERA]) {
         volume_view_init_camera(view, volume, "--camera", args->value[OPT_CAMERA]);
-        if (volume->filter != VOLUME_NEAREST)
-            tl_usage_error("--camera needs --filter nearest: along a camera's fanning rays "
-                           "trilinear mu is cubic between voxel planes, which no z,mu table "
-                           "holds exactly");
     } else
         volume_view_init(view, volume, "--view", volume_request_view(args));
 }
@@ -131,12 +127,13 @@ static void ray_profile(const struct parsed_args *args, const struct volume *vol
                         const struct volume_view *view, double u, double w, struct profile *profile)
 {
     double *z, *mu;
-    int knots = volume_view_profile(volume, view, u, w, "--view", &z, &mu);
+    int cubic;
+    int knots = volume_view_profile(volume, view, u, w, &z, &mu, &cubic);
     char name[400], looking[160];
     volume_request_looking(args, looking, sizeof looking);
     run_ray_name(name, sizeof name, args->value[OPT_VOLUME], looking, u, w, volume->density_scale,
                  FILTER_NAMES[volume->filter]);
-    profile_from_knots(profile, name, z, mu, knots);
+    profile_from_table(profile, cubic ? TL_PROFILE_CUBIC : TL_PROFILE_TABLE, name, z, mu, knots);
     profile->line = ray_line(volume, view, u, w);
     free(z);
     free(mu);
@@ -207,6 +204,55 @@ static int knots_with_boundaries(const double *z, const double *mu, int n, doubl
     return count;
 }
 
+/* A cubic table's control points (z, mu; 3 per piece and the end) with the boundaries
+ * b[0..m] made ends of pieces: a piece a boundary cuts is split there by de Casteljau's rule
+ * (the two halves are the same cubic), and a boundary within 1e-12 of a piece's end moves
+ * onto it, as for linear knots. Returns the new count; *out_z, *out_mu malloc'd. */
+static int cubic_knots_with_boundaries(const double *z, const double *mu, int n, double *b, int m,
+                                       double **out_z, double **out_mu)
+{
+    *out_z = malloc((size_t)(n + 3 * m + 3) * 2 * sizeof **out_z);
+    if (!*out_z)
+        tl_runtime_error("out of memory for a ray's knots");
+    *out_mu = *out_z + n + 3 * m + 3;
+    int count = 0, j = 0;
+    for (int piece = 0; 3 * piece + 1 < n; piece++) {
+        double z0 = z[3 * piece], z3 = z[3 * piece + 3], c[4];
+        for (int k = 0; k < 4; k++)
+            c[k] = mu[3 * piece + k];
+        while (j <= m && b[j] <= z0 + 1e-12) {
+            if (fabs(b[j] - z0) <= 1e-12)
+                b[j] = z0;
+            j++;
+        }
+        for (; j <= m && b[j] < z3 - 1e-12; j++) {
+            /* The left part [z0, b] out, the right one [b, z3] kept as the piece. */
+            double w = (b[j] - z0) / (z3 - z0), v = 1.0 - w;
+            double p01 = v * c[0] + w * c[1], p12 = v * c[1] + w * c[2], p23 = v * c[2] + w * c[3];
+            double p012 = v * p01 + w * p12, p123 = v * p12 + w * p23;
+            double left[3] = {c[0], p01, p012};
+            for (int k = 0; k < 3; k++) {
+                (*out_z)[count] = k == 0 ? z0 : z0 + (b[j] - z0) * k / 3.0;
+                (*out_mu)[count++] = left[k];
+            }
+            c[0] = v * p012 + w * p123;
+            c[1] = p123;
+            c[2] = p23;
+            z0 = b[j];
+        }
+        for (int k = 0; k < 3; k++) {
+            (*out_z)[count] = k == 0 ? z0 : z0 + (z3 - z0) * k / 3.0;
+            (*out_mu)[count++] = c[k];
+        }
+    }
+    (*out_z)[count] = z[n - 1];
+    (*out_mu)[count++] = mu[n - 1];
+    for (; j <= m; j++) /* the last boundary, 1, is the last knot */
+        if (fabs(b[j] - z[n - 1]) <= 1e-12)
+            b[j] = z[n - 1];
+    return count;
+}
+
 /* The plain ray (a profile of the view through (u, w), scale 1 or another) through the
  * cells of a majorant grid: *ray its profile with the cells' segments, their rates and
  * controls still 0, *cells the bound, minorant and mean of each segment's cell (3 per
@@ -250,8 +296,11 @@ static int segment_ray(const struct volume *volume, const struct volume_view *vi
     free(cells);
     double *z, *mu;
     int knots =
-        knots_with_boundaries(plain->knot_z, plain->knot_g, plain->knot_count, b, m, &z, &mu);
-    profile_from_knots(ray, plain->name, z, mu, knots);
+        plain->kind == TL_PROFILE_CUBIC
+            ? cubic_knots_with_boundaries(plain->knot_z, plain->knot_g, plain->knot_count, b, m, &z,
+                                          &mu)
+            : knots_with_boundaries(plain->knot_z, plain->knot_g, plain->knot_count, b, m, &z, &mu);
+    profile_from_table(ray, plain->kind, plain->name, z, mu, knots);
     ray->line = plain->line;
     if (plain->scale != 1.0)
         profile_set_scale(ray, plain->scale);

@@ -26,16 +26,24 @@ static int below_top(double v, const struct limits *l)
     return isfinite(v) && (v == 0.0 || log2(fabs(v)) <= l->log2_span);
 }
 
-/* The optical depth of the table with its knots rounded as the kernel stores them. */
+static double stored(double value, int use_double)
+{
+    return use_double ? value : (double)(float)value;
+}
+
+/* The optical depth of the table with its knots rounded as the kernel stores them: the
+ * trapezoids of a linear table, a cubic piece's integral (its span times the mean of its four
+ * control points). */
 static double rounded_table_depth(const struct profile *p, int use_double)
 {
+    int stride = p->kind == TL_PROFILE_CUBIC ? 3 : 1;
     double depth = 0.0;
-    for (int i = 0; i + 1 < p->knot_count; i++) {
-        double z0 = p->knot_z[i], z1 = p->knot_z[i + 1], g0 = p->knot_g[i], g1 = p->knot_g[i + 1];
-        if (!use_double) {
-            z0 = (float)z0, z1 = (float)z1, g0 = (float)g0, g1 = (float)g1;
-        }
-        depth += 0.5 * (z1 - z0) * (g0 + g1);
+    for (int i = 0; i + stride < p->knot_count; i += stride) {
+        double span = stored(p->knot_z[i + stride], use_double) - stored(p->knot_z[i], use_double);
+        double sum = 0.0;
+        for (int k = 0; k <= stride; k++)
+            sum += stored(p->knot_g[i + k], use_double);
+        depth += span * sum / (stride + 1);
     }
     return p->scale * depth;
 }
@@ -44,12 +52,13 @@ static double rounded_table_depth(const struct profile *p, int use_double)
  * linear through points (z_i, mu_i), h/2 |mu(1) - mu(0)| + h^2/8 sum |slope changes|
  * (midpoint-rule errors at the kinks), and h/2 |J| for each jump J of a table (two knots at
  * one z), which moves by up to h/2. A feature narrower than h has slopes of height / width
- * on both sides, which this counts in full. Built-ins are taken through the grid's nodes. */
+ * on both sides, which this counts in full. Built-ins are taken through the grid's nodes, a
+ * cubic table through its control polygon (whose slopes bound the cubic's). */
 static double resolution_bias(const struct profile *p, double h)
 {
     const double *z = p->knot_z, *g = p->knot_g;
     int n = p->knot_count;
-    if (p->kind != TL_PROFILE_TABLE) {
+    if (!profile_is_table(p)) {
         z = p->grid.z;
         g = p->grid.g;
         n = p->grid.node_count;
@@ -87,7 +96,7 @@ const char *precision_profile_limit(const struct profile *p, int use_double)
                         "of up to %.3g in the optical depth)",
                         l->name, blur),
                message;
-    if (p->kind != TL_PROFILE_TABLE)
+    if (!profile_is_table(p))
         return NULL;
     for (int i = 0; i < p->knot_count; i++) {
         double z = p->knot_z[i], next = i + 1 < p->knot_count ? p->knot_z[i + 1] : 2.0;

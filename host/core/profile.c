@@ -52,7 +52,7 @@ const char *profile_builtin_name(int index)
 const char *profile_shape_formula(const struct profile *p)
 {
     for (int i = 0; i < BUILTIN_COUNT; i++)
-        if (p->kind != TL_PROFILE_TABLE && builtins[i].kind == p->kind)
+        if (!profile_is_table(p) && builtins[i].kind == p->kind)
             return builtins[i].shape;
     return NULL;
 }
@@ -67,20 +67,95 @@ const char *profile_builtin_names(void)
     return names;
 }
 
+int profile_is_table(const struct profile *p)
+{
+    return p->kind == TL_PROFILE_TABLE || p->kind == TL_PROFILE_CUBIC;
+}
+
+/* A cubic's piece of knot interval k: the piece's first knot. */
+static int piece_start(int interval)
+{
+    return interval - interval % 3;
+}
+
+double profile_table_value(const struct profile *p, int interval, double z)
+{
+    if (p->kind != TL_PROFILE_CUBIC) {
+        double t = (z - p->knot_z[interval]) / (p->knot_z[interval + 1] - p->knot_z[interval]);
+        return p->knot_g[interval] + t * (p->knot_g[interval + 1] - p->knot_g[interval]);
+    }
+    int first = piece_start(interval);
+    const double *b = p->knot_g + first;
+    double z0 = p->knot_z[first], w = (z - z0) / (p->knot_z[first + 3] - z0), v = 1.0 - w;
+    return v * v * (v * b[0] + 3.0 * w * b[1]) + w * w * (3.0 * v * b[2] + w * b[3]);
+}
+
 double profile_shape(const struct profile *p, double z)
 {
-    if (p->kind != TL_PROFILE_TABLE)
+    if (!profile_is_table(p))
         return tl_shape_double(p->kind, z);
-    int lo = 0, hi = p->knot_count - 1;
+    /* The interval (a cubic's piece) with knot_z[lo] <= z, the last one up to 1. */
+    int stride = p->kind == TL_PROFILE_CUBIC ? 3 : 1;
+    int lo = 0, hi = (p->knot_count - 1) / stride;
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
-        if (p->knot_z[mid] <= z)
+        if (p->knot_z[stride * mid] <= z)
             lo = mid;
         else
             hi = mid;
     }
-    double t = (z - p->knot_z[lo]) / (p->knot_z[lo + 1] - p->knot_z[lo]);
-    return p->knot_g[lo] + t * (p->knot_g[lo + 1] - p->knot_g[lo]);
+    return profile_table_value(p, stride * lo, z);
+}
+
+int profile_piece_turns(const struct profile *p, int piece, double turns[2])
+{
+    /* B'(w) is proportional to d0 (1 - w)^2 + 2 d1 (1 - w) w + d2 w^2, d_i the control
+     * polygon's steps: a w^2 + 2 b w + c with a = d0 - 2 d1 + d2, b = d1 - d0, c = d0. */
+    const double *g = p->knot_g + 3 * piece;
+    double d0 = g[1] - g[0], d1 = g[2] - g[1], d2 = g[3] - g[2];
+    double a = d0 - 2.0 * d1 + d2, b = d1 - d0, c = d0, w[2];
+    int roots = 0;
+    if (a == 0.0) {
+        if (b != 0.0)
+            w[roots++] = -c / (2.0 * b);
+    } else {
+        double discriminant = b * b - a * c;
+        if (discriminant > 0.0) {
+            /* The stable pair: q = -(b + sign(b) sqrt), roots q / a and c / q. */
+            double q = -(b + copysign(sqrt(discriminant), b));
+            w[roots++] = q / a;
+            if (q != 0.0)
+                w[roots++] = c / q;
+        }
+    }
+    double z0 = p->knot_z[3 * piece], span = p->knot_z[3 * piece + 3] - z0;
+    int inside = 0;
+    for (int i = 0; i < roots; i++)
+        if (w[i] > 0.0 && w[i] < 1.0)
+            turns[inside++] = z0 + w[i] * span;
+    if (inside == 2 && turns[1] < turns[0]) {
+        double swap = turns[0];
+        turns[0] = turns[1];
+        turns[1] = swap;
+    }
+    return inside;
+}
+
+void profile_piece_range(const struct profile *p, int piece, double *lo, double *hi)
+{
+    const double *g = p->knot_g + 3 * piece;
+    *lo = fmin(g[0], g[3]);
+    *hi = fmax(g[0], g[3]);
+    double turns[2];
+    int count = profile_piece_turns(p, piece, turns);
+    for (int i = 0; i < count; i++) {
+        double value = profile_table_value(p, 3 * piece, turns[i]);
+        *lo = fmin(*lo, value);
+        *hi = fmax(*hi, value);
+    }
+    /* The cubic lies in its control points' hull: rounding never takes it outside. */
+    *lo = fmax(*lo, fmin(fmin(g[0], g[1]), fmin(g[2], g[3])));
+    *hi = fmin(*hi, fmax(fmax(g[0], g[1]), fmax(g[2], g[3])));
 }
 
 double profile_eval(const struct profile *profile, double z)
@@ -99,7 +174,8 @@ static double shape_unit(double shape_max)
 }
 
 /* The shape's depth and central moments (those of g / shape_unit), from the quadrature grid:
- * exact per knot interval for tables (the integrands are polynomials of degree <= 4 there). */
+ * exact per knot interval for tables (the integrands are polynomials of degree <= 4 there,
+ * <= 12 for cubic ones, and the grid's rule is exact to degree 15). */
 static void measure_shape(struct profile *p)
 {
     const struct profile_grid *grid = profile_grid_of(p);
@@ -334,16 +410,26 @@ static void read_table(struct profile *p, const char *path)
     finish_table(p);
 }
 
-/* Span, extrema and hash of a table's knots. */
+/* Span, extrema and hash of a table's knots: a linear table's extremes are knots, a cubic
+ * one's are its pieces' (the kind joins a cubic table's hash, so that the same knots read as
+ * a control polygon tell apart). */
 static void finish_table(struct profile *p)
 {
     check_knot_span(p);
     p->shape_min = p->shape_max = p->knot_g[0];
-    p->hash = FNV1A_OFFSET;
+    p->hash = p->kind == TL_PROFILE_CUBIC ? fnv1a(FNV1A_OFFSET, "cubic", 5) : FNV1A_OFFSET;
     for (int i = 0; i < p->knot_count; i++) {
-        p->shape_min = fmin(p->shape_min, p->knot_g[i]);
-        p->shape_max = fmax(p->shape_max, p->knot_g[i]);
+        if (p->kind != TL_PROFILE_CUBIC) {
+            p->shape_min = fmin(p->shape_min, p->knot_g[i]);
+            p->shape_max = fmax(p->shape_max, p->knot_g[i]);
+        }
         p->hash = hash_double(hash_double(p->hash, p->knot_z[i]), p->knot_g[i]);
+    }
+    for (int piece = 0; p->kind == TL_PROFILE_CUBIC && 3 * piece + 1 < p->knot_count; piece++) {
+        double lo, hi;
+        profile_piece_range(p, piece, &lo, &hi);
+        p->shape_min = fmin(p->shape_min, lo);
+        p->shape_max = fmax(p->shape_max, hi);
     }
     p->shape_unit = shape_unit(p->shape_max);
 }
@@ -391,16 +477,22 @@ void profile_load(struct profile *p, const char *spec)
     profile_set_scale(p, 1.0);
 }
 
-void profile_from_knots(struct profile *p, const char *name, const double *z, const double *g,
-                        int count)
+void profile_from_table(struct profile *p, tl_u32 kind, const char *name, const double *z,
+                        const double *g, int count)
 {
     memset(p, 0, sizeof *p);
     snprintf(p->name, sizeof p->name, "%s", name);
-    p->kind = TL_PROFILE_TABLE;
+    p->kind = kind;
+    int cubic = kind == TL_PROFILE_CUBIC;
+    if (cubic && (count < 4 || (count - 1) % 3 != 0))
+        tl_usage_error("%s: a cubic table's %d knots are no pieces' control points (3m + 1 of "
+                       "them)",
+                       text_quoted(name), count);
     int capacity = 0;
     for (int i = 0; i < count; i++) {
         if (!(z[i] >= 0.0 && z[i] <= 1.0 && g[i] >= 0.0 && isfinite(g[i])) ||
-            knot_order_problem(p->knot_z, p->knot_count, z[i]))
+            knot_order_problem(p->knot_z, p->knot_count, z[i]) ||
+            (cubic && i > 0 && !(z[i] > z[i - 1])))
             tl_usage_error("%s: knot %d (z %g, mu %g) is not valid", text_quoted(name), i + 1, z[i],
                            g[i]);
         add_knot(p, &capacity, z[i], g[i]);
@@ -411,11 +503,17 @@ void profile_from_knots(struct profile *p, const char *name, const double *z, co
     profile_set_scale(p, 1.0);
 }
 
+void profile_from_knots(struct profile *p, const char *name, const double *z, const double *g,
+                        int count)
+{
+    profile_from_table(p, TL_PROFILE_TABLE, name, z, g, count);
+}
+
 void *profile_kernel_data(const struct profile *p, int double_precision, int grid_lookup,
                           int *values, int *knots)
 {
     static const double dummy_z[2] = {0.0, 1.0}, dummy_g[2] = {1.0, 1.0};
-    int table = p->kind == TL_PROFILE_TABLE;
+    int table = profile_is_table(p);
     int count = grid_lookup ? 3 : table ? p->knot_count : 2, m = p->segment_count;
     const double *z = grid_lookup ? p->line.origin : table ? p->knot_z : dummy_z;
     const double *g = grid_lookup ? p->line.direction : table ? p->knot_g : dummy_g;

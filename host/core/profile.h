@@ -23,7 +23,7 @@ struct profile_line {
 struct profile {
     char name[256]; /* built-in name, or the CSV file's path */
     tl_u32 kind;    /* TL_PROFILE_* */
-    int knot_count; /* tables: knots of the unscaled shape g */
+    int knot_count; /* tables: knots of the unscaled shape g (a cubic's control points) */
     double *knot_z, *knot_g;
     uint64_t hash; /* FNV-1a of the knots' doubles (tables) or of the name (built-ins) */
     double scale;  /* mu(z) = scale * g(z) */
@@ -66,10 +66,27 @@ void profile_load(struct profile *profile, const char *spec);
  * (a jump: mu takes the second knot's value from there on), and no jump at 0 or 1. */
 int profile_knots_in_order(const double *z, int count);
 
-/* A table from knots already read (a partial result's copy), validated like a file's; name
- * is what the outputs call it. */
+/* A table of kind TL_PROFILE_TABLE (linear between the knots) or TL_PROFILE_CUBIC (3m + 1
+ * knots, strictly increasing in z: the control points of m Bezier pieces, kernels/tl_profile.h)
+ * from knots already made (a volume ray's, a partial result's copy), validated like a file's;
+ * name is what the outputs call it. profile_from_knots: a linear one. */
+void profile_from_table(struct profile *profile, tl_u32 kind, const char *name, const double *z,
+                        const double *g, int count);
 void profile_from_knots(struct profile *profile, const char *name, const double *z, const double *g,
                         int count);
+
+/* Whether the profile is a table (linear or cubic), whose knots the outputs carry. */
+int profile_is_table(const struct profile *profile);
+
+/* g at z in knot interval `interval` (z_interval <= z <= z_interval+1) of a table: linear
+ * there, or the cubic piece that holds the interval. */
+double profile_table_value(const struct profile *profile, int interval, double z);
+
+/* A cubic table's piece (knots 3 piece .. 3 piece + 3): the z where it turns (its
+ * derivative's roots strictly inside, in order; returns how many, at most 2), and its least and
+ * largest value. */
+int profile_piece_turns(const struct profile *profile, int piece, double turns[2]);
+void profile_piece_range(const struct profile *profile, int piece, double *lo, double *hi);
 
 /* Scales mu so that exp(-int mu) = transmittance; a profile of zero depth is a usage error. */
 void profile_scale_to_transmittance(struct profile *profile, double transmittance);

@@ -49,8 +49,7 @@ static double shape_in(const struct profile *p, int k, double z)
 {
     if (k < 0 || !(z > p->knot_z[k] && z < p->knot_z[k + 1]))
         return profile_shape(p, z);
-    double t = (z - p->knot_z[k]) / (p->knot_z[k + 1] - p->knot_z[k]);
-    return p->knot_g[k] + t * (p->knot_g[k + 1] - p->knot_g[k]);
+    return profile_table_value(p, k, z);
 }
 
 /* The Gauss-Legendre nodes of one panel between the grid's edges, with g at each; knot: a
@@ -73,7 +72,7 @@ static void fill_panel(const struct profile *p, struct profile_grid *grid, int p
 static void fill_nodes(const struct profile *p, struct profile_grid *grid)
 {
     allocate_nodes(grid);
-    int table = p->kind == TL_PROFILE_TABLE, knot = table ? 0 : -1;
+    int table = profile_is_table(p), knot = table ? 0 : -1;
     for (int panel = 0; panel < grid->panel_count; panel++) {
         while (table && knot + 2 < p->knot_count && p->knot_z[knot + 1] <= grid->edges[panel])
             knot++;
@@ -100,19 +99,35 @@ static double shape_before(const struct profile *p, double z, double g)
                                                                                   : g;
 }
 
+/* A table's panels: every knot interval, and for a cubic table cut again where its piece
+ * turns, so that mu is monotone on every panel (a level crosses it at most once, which the
+ * closed forms' search for break crossings relies on, as it does for linear tables). */
+static void add_table_panels(const struct profile *p, double *edges, int *count)
+{
+    for (int i = 0; i + 1 < p->knot_count; i++) {
+        double a = p->knot_z[i], b = p->knot_z[i + 1], turns[2];
+        int turning = p->kind == TL_PROFILE_CUBIC ? profile_piece_turns(p, i / 3, turns) : 0;
+        for (int t = 0; t < turning; t++)
+            if (turns[t] > a && turns[t] < b) {
+                add_panels(edges, count, a, turns[t]);
+                a = turns[t];
+            }
+        add_panels(edges, count, a, b);
+    }
+}
+
 void profile_grid_build(struct profile *p)
 {
     struct profile_grid *grid = &p->grid;
-    int table = p->kind == TL_PROFILE_TABLE;
-    int capacity = 1 + PANELS_PER_UNIT + (table ? p->knot_count : 0);
+    int table = profile_is_table(p);
+    int capacity = 1 + PANELS_PER_UNIT + (table ? 3 * p->knot_count : 0);
     grid->edges = malloc((size_t)capacity * sizeof *grid->edges);
     if (!grid->edges)
         tl_runtime_error("out of memory for the profile's quadrature");
     int count = 0;
     grid->edges[count++] = 0.0;
     if (table)
-        for (int i = 0; i + 1 < p->knot_count; i++)
-            add_panels(grid->edges, &count, p->knot_z[i], p->knot_z[i + 1]);
+        add_table_panels(p, grid->edges, &count);
     else
         add_panels(grid->edges, &count, 0.0, 1.0);
     grid->panel_count = count - 1;
@@ -208,8 +223,8 @@ static int compare_doubles(const void *x, const void *y)
 }
 
 /* The points of (a, b) where mu crosses a break, sorted: mu is sampled at the panel's ends
- * and nodes, which resolves every crossing of a table (linear) and of the smooth built-ins
- * at 1/512 panels. */
+ * and nodes, which resolves every crossing of a table (monotone on each panel) and of the
+ * smooth built-ins at 1/512 panels. */
 static int panel_crossings(const struct profile *p, int panel, const double *breaks,
                            int break_count, double *at)
 {

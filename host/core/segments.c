@@ -55,10 +55,28 @@ static void widen(double *st, double mu)
     st[SEGMENT_HI] = fmax(st[SEGMENT_HI], mu);
 }
 
+/* A cubic table's boundaries are ends of its pieces: each piece lies in one segment, its
+ * extremes in the piece's range. */
+static void measure_cubic_range(struct profile *p)
+{
+    for (int piece = 0, s = 0; 3 * piece + 1 < p->knot_count; piece++) {
+        double lo, hi, start = p->knot_z[3 * piece];
+        while (s + 1 < p->segment_count && start >= p->segment_z[s + 1])
+            s++;
+        profile_piece_range(p, piece, &lo, &hi);
+        widen(stats_of(p, s), p->scale * lo);
+        widen(stats_of(p, s), p->scale * hi);
+    }
+}
+
 /* mu is linear between knots and the boundaries are knots: a segment's extremes are at the
  * knots from its start to its end, a boundary knot belonging to both of its segments. */
 static void measure_range(struct profile *p)
 {
+    if (p->kind == TL_PROFILE_CUBIC) {
+        measure_cubic_range(p);
+        return;
+    }
     int m = p->segment_count;
     for (int k = 0, s = 0; k < p->knot_count; k++) {
         double z = p->knot_z[k], mu = p->scale * p->knot_g[k];

@@ -156,7 +156,10 @@ static void write_header(FILE *f, const struct run_definition *run, const struct
     json_integer(&w, "stream", run->stream);
     json_integer(&w, "seed", run->seed);
     json_string(&w, "profile", p->name);
-    json_string(&w, "profile_kind", p->kind == TL_PROFILE_TABLE ? "table" : "builtin");
+    json_string(&w, "profile_kind",
+                p->kind == TL_PROFILE_CUBIC   ? "cubic"
+                : p->kind == TL_PROFILE_TABLE ? "table"
+                                              : "builtin");
     char hash[32];
     snprintf(hash, sizeof hash, "%016llx", (unsigned long long)p->hash);
     json_string(&w, "profile_hash", hash);
@@ -206,7 +209,7 @@ static void write_header(FILE *f, const struct run_definition *run, const struct
     for (int i = 0; i < state->snapshot_count; i++)
         json_integer(&w, NULL, (int64_t)state->snapshot_at[i]);
     json_close(&w);
-    json_integer(&w, "knot_count", p->kind == TL_PROFILE_TABLE ? p->knot_count : 0);
+    json_integer(&w, "knot_count", profile_is_table(p) ? p->knot_count : 0);
     json_integer(&w, "record_bytes", record_bytes(run_walks_segments(run)));
     json_string(&w, "byte_order", "little");
     if (run->rays)
@@ -281,7 +284,7 @@ int partial_write(const char *path, const struct run_definition *run, const stru
         put_u64(&b, (uint64_t)(setup->configs[i].use_double ? 1 : 0), 4);
     }
     const struct profile *p = &run->profile;
-    for (int k = 0; p->kind == TL_PROFILE_TABLE && k < p->knot_count; k++) {
+    for (int k = 0; profile_is_table(p) && k < p->knot_count; k++) {
         put_f64(&b, p->knot_z[k]);
         put_f64(&b, p->knot_g[k]);
     }

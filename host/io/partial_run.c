@@ -284,16 +284,29 @@ static int finite_not_negative(const double *v, int n)
     return 1;
 }
 
-/* Whether every boundary is a knot (both increasing), as profile_set_segments needs. */
-static int boundaries_are_knots(const double *b, int segments, const double *z, int knots)
+/* Whether every boundary is a knot (both increasing), as profile_set_segments needs: for a
+ * cubic table (stride 3) the end of a piece. */
+static int boundaries_are_knots(const double *b, int segments, const double *z, int knots,
+                                int stride)
 {
     int k = 0;
     for (int i = 0; i <= segments; i++) {
         while (k < knots && z[k] < b[i])
-            k++;
-        if (k == knots || z[k] != b[i])
+            k += stride;
+        if (k >= knots || z[k] != b[i])
             return 0;
     }
+    return 1;
+}
+
+/* Whether z (n of them) are a cubic table's: 3m + 1 of them, strictly increasing. */
+static int cubic_knots(const double *z, int n)
+{
+    if (n < 4 || (n - 1) % 3 != 0)
+        return 0;
+    for (int i = 1; i < n; i++)
+        if (!(z[i] > z[i - 1]))
+            return 0;
     return 1;
 }
 
@@ -307,14 +320,19 @@ static void read_ray(const struct partial *p, const char *name, const struct run
     const double *control = rate + segments;
     *at += 2 * (uint64_t)knots + (segments > 0 ? 3 * (uint64_t)segments + 1 : 0);
     int ix = (int)p->index[i] % run->plane.width, iy = (int)p->index[i] / run->plane.width;
+    /* An image's rays are of its profile's kind (its densest ray's). */
+    int cubic = run->profile.kind == TL_PROFILE_CUBIC;
     const char *fault = NULL;
     if (!profile_knots_in_order(z, knots) || !finite_not_negative(g, knots))
         fault = "knots do not run in order from z 0 to 1 or have a negative or non-finite mu";
+    else if (cubic && !cubic_knots(z, knots))
+        fault = "knots are no cubic pieces' control points (3m + 1 of them, z increasing)";
     else if ((segments > 0) != run_image_segmented(run->image.majorant_grid, run->image.view))
         fault = "segments do not match its majorant_grid";
-    else if (segments > 0 &&
-             (!increasing_span(b, segments + 1) || !boundaries_are_knots(b, segments, z, knots)))
-        fault = "segment boundaries do not increase from 0 to 1 through its knots";
+    else if (segments > 0 && (!increasing_span(b, segments + 1) ||
+                              !boundaries_are_knots(b, segments, z, knots, cubic ? 3 : 1)))
+        fault =
+            "segment boundaries do not increase from 0 to 1 through its knots (its pieces' ends)";
     else if (segments > 0 &&
              (!finite_not_negative(rate, segments) || !finite_not_negative(control, segments)))
         fault = "segments have a negative or non-finite majorant or control";
@@ -324,7 +342,7 @@ static void read_ray(const struct partial *p, const char *name, const struct run
         run_ray_name(ray_name, sizeof ray_name, run->image.volume, looking,
                      (ix + 0.5) / run->plane.width, (iy + 0.5) / run->plane.height,
                      run->image.density_scale, run->image.filter);
-        profile_from_knots(ray, ray_name, z, g, knots);
+        profile_from_table(ray, cubic ? TL_PROFILE_CUBIC : TL_PROFILE_TABLE, ray_name, z, g, knots);
         if (segments > 0)
             profile_set_segments(ray, segments, b, rate, control);
         /* On a grid the segments' majorants are the only ones: a biased estimator needs them
@@ -451,9 +469,10 @@ void partial_run_definition(const struct partial *p, const char *path, struct ru
     if (!(isfinite(scale) && scale > 0.0) || !(t >= 0.0 && t < 1.0))
         tl_usage_error("partial result %s: its profile scale or transmittance is out of range",
                        name);
-    if (strcmp(text_of(p, "profile_kind"), "table") == 0)
-        profile_from_knots(&run->profile, text_of(p, "profile"), p->knot_z, p->knot_g,
-                           p->knot_count);
+    const char *kind = text_of(p, "profile_kind");
+    if (strcmp(kind, "table") == 0 || strcmp(kind, "cubic") == 0)
+        profile_from_table(&run->profile, kind[0] == 'c' ? TL_PROFILE_CUBIC : TL_PROFILE_TABLE,
+                           text_of(p, "profile"), p->knot_z, p->knot_g, p->knot_count);
     else
         profile_load(&run->profile, text_of(p, "profile"));
     profile_set_scale(&run->profile, scale);

@@ -55,29 +55,46 @@ static int compare_doubles(const void *a, const void *b)
 }
 
 /* The cubic of one interpolation cell: the product over axes of linear weights
- * (1 - u_a(s)) or u_a(s), u_a(s) = u0[a] + d[a] s, summed over the cell's 8 corners. */
+ * (1 - u_a(s)) or u_a(s), u_a(s) = u0[a] + d[a] s, summed over the cell's 8 corners; and its
+ * Bernstein coefficients over the piece, from each weight's values at the piece's ends (u0
+ * and u1, clamped into the cell: they lie in it but for rounding), the product of three
+ * linear factors e0 (1 - w) + e1 w having coefficients e0 e0 e0, (e1 e0 e0 + e0 e1 e0 + e0 e0
+ * e1) / 3, ... in each factor's order. */
 static void cell_cubic(const struct volume *v, const long base[3], const double u0[3],
-                       const double d[3], double c[4])
+                       const double u1[3], const double d[3], double c[4], double bezier[4])
 {
     c[0] = c[1] = c[2] = c[3] = 0;
+    bezier[0] = bezier[1] = bezier[2] = bezier[3] = 0;
     for (int corner = 0; corner < 8; corner++) {
         double value = volume_voxel(v, base[0] + (corner & 1), base[1] + (corner >> 1 & 1),
                                     base[2] + (corner >> 2 & 1));
         if (value == 0)
             continue;
         double p[4] = {value, 0, 0, 0}; /* running product, degree grows to 3 */
+        double b[4] = {value, 0, 0, 0}; /* its Bernstein coefficients, degree by degree */
         for (int a = 0; a < 3; a++) {
             int high = corner >> a & 1;
             double alpha = high ? u0[a] : 1 - u0[a], beta = high ? d[a] : -d[a];
             for (int k = a + 1; k > 0; k--)
                 p[k] = p[k] * alpha + p[k - 1] * beta;
             p[0] *= alpha;
+            double start = fmin(fmax(alpha, 0.0), 1.0);
+            double end = fmin(fmax(high ? u1[a] : 1 - u1[a], 0.0), 1.0);
+            /* Degree a to a + 1: b'_k = (k b_k-1 e1 + (a + 1 - k) b_k e0) / (a + 1). */
+            for (int k = a + 1; k >= 0; k--)
+                b[k] = ((k > 0 ? k * b[k - 1] * end : 0.0) +
+                        (k <= a ? (a + 1 - k) * b[k] * start : 0.0)) /
+                       (a + 1);
         }
-        for (int k = 0; k < 4; k++)
+        for (int k = 0; k < 4; k++) {
             c[k] += p[k];
+            bezier[k] += b[k];
+        }
     }
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < 4; k++) {
         c[k] *= v->density_scale;
+        bezier[k] *= v->density_scale;
+    }
 }
 
 int volume_ray_pieces(const struct volume *v, const struct volume_ray *ray,
@@ -133,16 +150,19 @@ int volume_ray_pieces(const struct volume *v, const struct volume_ray *ray,
                 p[a] = o[a] + middle * d[a];
             piece->c[0] = volume_mu_index(v, p);
             piece->c[1] = piece->c[2] = piece->c[3] = 0;
+            for (int k = 0; k < 4; k++)
+                piece->bezier[k] = piece->c[0];
             continue;
         }
         long base[3];
-        double u0[3];
+        double u0[3], u1[3];
         for (int a = 0; a < 3; a++) {
             double cell = floor(o[a] + middle * d[a]);
             base[a] = (long)cell;
             u0[a] = o[a] + t[i] * d[a] - cell;
+            u1[a] = o[a] + t[i + 1] * d[a] - cell;
         }
-        cell_cubic(v, base, u0, d, piece->c);
+        cell_cubic(v, base, u0, u1, d, piece->c, piece->bezier);
     }
     free(t);
     if (!made) {

@@ -16,10 +16,14 @@ struct volume_ray {
     double t0, t1;
 };
 
-/* mu(t) = c[0] + c[1] s + c[2] s^2 + c[3] s^3 with s = t - t0, for t in [t0, t1]. */
+/* mu(t) = c[0] + c[1] s + c[2] s^2 + c[3] s^3 with s = t - t0, for t in [t0, t1]; the same
+ * cubic in Bernstein form over w = (t - t0) / (t1 - t0), sum_k bezier[k] binom(3, k) w^k
+ * (1 - w)^(3 - k), whose coefficients are non-negative (trilinear weights are products of
+ * linear factors that stay non-negative across the piece). */
 struct cubic_piece {
     double t0, t1;
     double c[4];
+    double bezier[4];
 };
 
 /* The ray in index space: o and d of p(t) = o + t d. */

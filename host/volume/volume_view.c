@@ -191,51 +191,99 @@ static int step_knots(const struct cubic_piece *pieces, int count, double length
     return knots;
 }
 
+/* The control polygon of a ray's cubic pieces over z in [0, 1] (kernels/tl_profile.h's
+ * cubic tables): three knots per piece, its first control point at its start and the next two
+ * at its thirds, and the last piece's end. mu is 0 before the first piece and after the last
+ * (pieces of zeros there). A piece shorter than MIN_PIECE (a ray through a plane crossing of
+ * another axis, within rounding) is left out, its neighbour stretched over it, so that every
+ * piece's thirds are distinct doubles; consecutive pieces share the later one's first value
+ * (they meet there, to rounding). */
+#define MIN_PIECE 1e-12
+
+static void push_knot(double *z, double *mu, int *count, double at, double value)
+{
+    z[*count] = at;
+    mu[(*count)++] = value;
+}
+
+static void push_piece(double *z, double *mu, int *count, double from, double to, const double b[4],
+                       double length)
+{
+    for (int k = 0; k < 3; k++)
+        push_knot(z, mu, count, k == 0 ? from : from + (to - from) * k / 3.0, length * b[k]);
+}
+
+static int cubic_knots(const struct cubic_piece *pieces, int count, double length, double *z,
+                       double *mu)
+{
+    static const double zeros[4] = {0, 0, 0, 0};
+    int knots = 0, first = 1;
+    double end = 0; /* where the pieces pushed so far end */
+    const double *last = zeros;
+    for (int i = 0; i < count; i++) {
+        const struct cubic_piece *piece = &pieces[i];
+        if (!(piece->t1 - piece->t0 >= MIN_PIECE))
+            continue;
+        if (first && piece->t0 >= MIN_PIECE)
+            push_piece(z, mu, &knots, 0, piece->t0, zeros, length);
+        double from = first ? (piece->t0 >= MIN_PIECE ? piece->t0 : 0) : end;
+        end = piece->t1;
+        if (i + 1 < count && pieces[i + 1].t0 > end)
+            end = pieces[i + 1].t0; /* none: the pieces tile the cut ray */
+        push_piece(z, mu, &knots, from, end, piece->bezier, length);
+        last = piece->bezier;
+        first = 0;
+    }
+    if (first) /* no piece: zeros all along */
+        push_piece(z, mu, &knots, 0, 1, zeros, length);
+    else if (1 - end >= MIN_PIECE) {
+        push_piece(z, mu, &knots, end, 1, zeros, length);
+        last = zeros;
+    }
+    push_knot(z, mu, &knots, 1, length * last[3]);
+    return knots;
+}
+
+/* The knots of a linear table: the ends of the pieces, each linear (one coordinate moves). */
+static int linear_knots(const struct cubic_piece *pieces, int count, double length, double *z,
+                        double *mu)
+{
+    int knots = 0;
+    push_knot(z, mu, &knots, 0, count && pieces[0].t0 <= 0 ? length * pieces[0].c[0] : 0);
+    for (int i = 0; i < count; i++) {
+        if (pieces[i].t0 > z[knots - 1])
+            push_knot(z, mu, &knots, pieces[i].t0, length * pieces[i].c[0]);
+        if (i + 1 == count && pieces[i].t1 < 1)
+            push_knot(z, mu, &knots, pieces[i].t1,
+                      length * cubic_piece_value(&pieces[i], pieces[i].t1));
+    }
+    if (z[knots - 1] < 1)
+        push_knot(z, mu, &knots, 1,
+                  count && pieces[count - 1].t1 >= 1
+                      ? length * cubic_piece_value(&pieces[count - 1], 1)
+                      : 0);
+    return knots;
+}
+
 int volume_view_profile(const struct volume *v, const struct volume_view *view, double u, double vv,
-                        const char *option, double **z, double **mu)
+                        double **z, double **mu, int *cubic)
 {
     struct volume_ray ray = volume_view_ray(view, u, vv);
     double o[3], d[3];
     volume_ray_to_index(v, &ray, o, d);
     int moving = (d[0] != 0) + (d[1] != 0) + (d[2] != 0);
-    if (moving != 1 && v->filter != VOLUME_NEAREST)
-        tl_usage_error("%s: the view's rays do not run along an index axis of the grid (its "
-                       "transform rotates or shears them), so trilinear mu along them is cubic "
-                       "between voxel planes and no z,mu profile is exact; give --filter "
-                       "nearest (constant in each voxel)",
-                       option);
+    *cubic = moving != 1 && v->filter != VOLUME_NEAREST;
     struct cubic_piece *pieces;
     int count = volume_ray_pieces(v, &ray, &pieces);
     double length = volume_view_ray_length(view, &ray);
-    *z = malloc((2 * (size_t)count + 3) * sizeof **z);
-    *mu = malloc((2 * (size_t)count + 3) * sizeof **mu);
+    size_t capacity = 3 * (size_t)count + 8;
+    *z = malloc(capacity * sizeof **z);
+    *mu = malloc(capacity * sizeof **mu);
     if (!*z || !*mu)
         tl_runtime_error("out of memory for a ray's profile");
-    if (v->filter == VOLUME_NEAREST) {
-        int knots = step_knots(pieces, count, length, *z, *mu);
-        free(pieces);
-        return knots;
-    }
-    int knots = 0;
-    (*z)[knots] = 0;
-    (*mu)[knots++] = count && pieces[0].t0 <= 0 ? length * pieces[0].c[0] : 0;
-    for (int i = 0; i < count; i++) {
-        /* Each piece is linear here (one coordinate moves): its ends are knots. */
-        if (pieces[i].t0 > (*z)[knots - 1]) {
-            (*z)[knots] = pieces[i].t0;
-            (*mu)[knots++] = length * pieces[i].c[0];
-        }
-        if (i + 1 == count && pieces[i].t1 < 1) {
-            (*z)[knots] = pieces[i].t1;
-            (*mu)[knots++] = length * cubic_piece_value(&pieces[i], pieces[i].t1);
-        }
-    }
-    if ((*z)[knots - 1] < 1) {
-        (*z)[knots] = 1;
-        (*mu)[knots++] = count && pieces[count - 1].t1 >= 1
-                             ? length * cubic_piece_value(&pieces[count - 1], 1)
-                             : 0;
-    }
+    int knots = v->filter == VOLUME_NEAREST ? step_knots(pieces, count, length, *z, *mu)
+                : *cubic                    ? cubic_knots(pieces, count, length, *z, *mu)
+                                            : linear_knots(pieces, count, length, *z, *mu);
     free(pieces);
     return knots;
 }

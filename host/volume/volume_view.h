@@ -42,13 +42,13 @@ struct volume_ray volume_view_ray(const struct volume_view *view, double u, doub
 double volume_view_ray_length(const struct volume_view *view, const struct volume_ray *ray);
 
 /* The ray as a 1D profile on [0, 1]: z = t and mu scaled by the ray's length L, so that
- * every optical depth is kept, as knots (z increasing from 0 to 1) between which it is
- * linear: for the nearest voxel, constant between the voxels' faces, with two knots at one
- * z at each jump, along any ray; for trilinear interpolation, exact where the ray runs
- * along an index axis of the grid (it is then linear between voxel-centre planes);
- * elsewhere it is cubic between them and this is a usage error naming option. Returns the
- * knot count; *z and *mu malloc'd. */
+ * every optical depth is kept, as knots (z increasing from 0 to 1): for the nearest voxel,
+ * linear (constant) between the voxels' faces, with two knots at one z at each jump, along
+ * any ray; for trilinear interpolation along an index axis of the grid, linear between the
+ * voxel-centre planes; along any other ray (a camera's, a rotated grid's) trilinear mu is
+ * cubic between the planes, and the knots are a cubic table's control points (*cubic 1,
+ * kernels/tl_profile.h). Returns the knot count; *z and *mu malloc'd. */
 int volume_view_profile(const struct volume *v, const struct volume_view *view, double u, double vv,
-                        const char *option, double **z, double **mu);
+                        double **z, double **mu, int *cubic);
 
 #endif
