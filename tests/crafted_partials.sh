@@ -17,6 +17,10 @@ image=(render --quiet --volume sphere --size 4x4 --majorant-grid 2 --samples 500
     --csv "$WORK/seed.csv" || fail "render the seed"
 "$TRACKLAB" "${image[@]}" --snapshots 1024,2048 --partial "$WORK/image_seed.tlp" \
     --csv "$WORK/image_seed.csv" || fail "render the image seed"
+# A camera's image of trilinear rays (cubic tables): the image classes (under majorant_grid
+# 1 a camera's ray has one segment) and those of its cubic tables.
+"$TRACKLAB" "${image[@]}" --camera 0.5,0.5,-1.5:0.5,0.5,0.5:25 --snapshots 1024,2048 \
+    --partial "$WORK/cubic_seed.tlp" --csv "$WORK/cubic_seed.csv" || fail "render the cubic seed"
 
 # crafted SEED MINIMUM: every class crafted from the seed refused by merge and resume.
 crafted() {
@@ -43,6 +47,7 @@ crafted() {
 }
 crafted seed 20
 crafted image_seed 30
+crafted cubic_seed 33
 
 # The Python side, where scripts/test installed it (under CI it must be there).
 if [ -x "$python" ] || [ -n "${CI:-}" ]; then

@@ -327,7 +327,8 @@ static void read_ray(const struct partial *p, const char *name, const struct run
         fault = "knots do not run in order from z 0 to 1 or have a negative or non-finite mu";
     else if (cubic && !cubic_knots(z, knots))
         fault = "knots are no cubic pieces' control points (3m + 1 of them, z increasing)";
-    else if ((segments > 0) != run_image_segmented(run->image.majorant_grid, run->image.view))
+    else if ((segments > 0) != run_image_segmented(run->image.majorant_grid, run->image.view) ||
+             (run->image.majorant_grid == 1 && segments > 1)) /* a camera's ray: one cell */
         fault = "segments do not match its majorant_grid";
     else if (segments > 0 && (!increasing_span(b, segments + 1) ||
                               !boundaries_are_knots(b, segments, z, knots, cubic ? 3 : 1)))

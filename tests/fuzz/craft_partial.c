@@ -4,7 +4,8 @@
  * and render --resume to refuse every one with exit status 2 and that line. DIR/unchanged.tlp
  * is the seed re-saved (it must still be accepted). The seed needs at least 4
  * configurations, a tail and two snapshots; an image run's seed (format version 2) gets the
- * classes of its medium (image_classes) instead. */
+ * classes of its medium (image_classes) instead, and for a cubic image's (a camera's trilinear
+ * rays) those of its cubic tables (cubic_classes) too. */
 #define _POSIX_C_SOURCE 200809L /* strdup */
 #include "tlp_edit.h"
 
@@ -66,6 +67,36 @@ static void ray_value(const struct tlp *seed, const char *name, int c, int k, do
     tlp_free(&t);
 }
 
+/* Value k of configuration c's ray. */
+static double ray_get(const struct tlp *t, int c, int k)
+{
+    uint32_t knots, segments;
+    size_t at = tlp_ray_at(t, c, &knots, &segments) + (size_t)k * 8;
+    uint64_t bits = 0;
+    for (int i = 7; i >= 0; i--)
+        bits = bits << 8 | t->body[at + (size_t)i];
+    double v;
+    memcpy(&v, &bits, sizeof v);
+    return v;
+}
+
+/* The classes of a cubic image's seed (a camera's trilinear rays, 3m + 1 knots each: its
+ * pieces' control points), configuration 5 a ray with segments: a jump (two knots at one
+ * z, which a linear table may have), a boundary at a piece's third, not its end, and the
+ * header's kind made linear. */
+static void cubic_classes(const struct tlp *seed)
+{
+    uint32_t knots, segments;
+    tlp_ray_at(seed, 5, &knots, &segments);
+    int b = 2 * (int)knots;
+    ray_value(seed, "cubic_jump", 5, 2, ray_get(seed, 5, 1), 0,
+              "knots are no cubic pieces' control points");
+    ray_value(seed, "cubic_boundary_third", 5, b + 1, ray_get(seed, 5, 1), 0,
+              "segment boundaries do not increase from 0 to 1 through its knots (its pieces' "
+              "ends)");
+    member(seed, "cubic_as_table", "profile_kind", "\"table\"", "its profile_hash");
+}
+
 /* The classes of an image run's seed (version 2: its medium's header fields and rays
  * section); the seed is a whole image (so that its rays' digest is checked) of majorant
  * grid 2 with empty rays, configuration 5 a ray that meets density. */
@@ -105,7 +136,10 @@ static void image_classes(const struct tlp *seed)
     member(seed, "image_ray_values_more", "ray_values", "3000", "length does not match");
     member(seed, "image_medium_plane", "medium", "\"plane\"", "version 2 but its medium");
     member(seed, "image_no_view", "view", "\"\"", "its volume or view is missing");
-    member(seed, "image_camera_missing", "view", "\"camera\"", "its camera is missing");
+    if (strstr(seed->header, "\"view\": \"camera\"")) /* a camera's seed loses its camera */
+        member(seed, "image_camera_missing", "camera", "\"\"", "its camera is missing");
+    else
+        member(seed, "image_camera_missing", "view", "\"camera\"", "its camera is missing");
     member(seed, "image_axes", "y_lo", "0", "axes are not an image's");
     member(seed, "image_other_profile", "profile_hash", "\"0000000000000000\"",
            "its profile_hash 0000000000000000 is not its profile's");
@@ -160,6 +194,8 @@ int main(int argc, char **argv)
     emit(&seed, "unchanged", "");
     if (seed.version == 2) {
         image_classes(&seed);
+        if (strstr(seed.header, "\"profile_kind\": \"cubic\""))
+            cubic_classes(&seed);
         tlp_free(&seed);
         return 0;
     }
