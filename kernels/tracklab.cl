@@ -33,49 +33,17 @@ __kernel void tl_loop_probe(__global tl_u32 *io)
 
 /* Built with -DTL_LOOP_PROBE_ONLY, the program is the probe alone: one small program per
  * device, where in every estimator's own program PoCL compiled the probe once more. With
- * -DTL_CEILING_ONLY (and the estimator's options) it is bench's ceiling alone: in every
- * estimator's program, keeping the program (host/cl/program_cache.h) compiled it too. */
+ * -DTL_CEILING_ONLY (and the variant's precision, sums and lanes, no estimator) it is bench's
+ * ceiling alone, one program for every estimator: in every estimator's program, keeping the
+ * program (host/cl/program_cache.h) compiled it too. */
 #if defined(TL_CEILING_ONLY)
 #include "tl_ceiling.h"
-#elif !defined(TL_LOOP_PROBE_ONLY)
+#elif defined(TL_TEST_KERNELS)
+/* The tests' kernels, a program of their own (-DTL_TEST_KERNELS, tests/device_test.h), with the
+ * headers every estimator's program has but no estimator: a program's first keeping
+ * (host/cl/program_cache.h) compiles every kernel in it, and the driver was most of that. */
 #include "tl_estimators.h"
 
-#define TL_DRIVER_NAME TL_ESTIMATOR_NAME
-#include "tl_driver.h"
-
-/* Argument order: TL_ARG_* in tl_common.h. */
-__kernel void tl_estimate(__global const tl_config *configs, __global const tl_real *profile_data,
-                          __global const tl_u32 *thresholds, __global tl_chunk *chunks,
-                          tl_launch launch, __global const float *grid)
-{
-    /* Work-group g of dimension 0 holds piece g % pieces of configurations from
-     * (g / pieces) * local size on, one per work-item. */
-    tl_u32 group = (tl_u32)get_group_id(0), width = (tl_u32)get_local_size(0);
-    tl_u32 piece = group % launch.pieces, k = (tl_u32)get_global_id(1);
-    tl_u32 c = group / launch.pieces * width + (tl_u32)get_local_id(0);
-    if (c >= launch.config_count || k >= launch.chunk_count)
-        return;
-    const __global tl_config *config = &configs[launch.config_first + c];
-    tl_profile profile =
-        tl_profile_at(launch.profile_kind, config->knot_count, config->segment_count,
-                      profile_data + config->profile_first, grid);
-    tl_u32 piece_samples = tl_piece_samples(config->max_points, launch.loop_budget);
-    /* Pieces past this configuration's last run no samples: an empty record. */
-    tl_u64 begin =
-        launch.sample_begin + (tl_u64)k * TL_CHUNK_SAMPLES + (tl_u64)piece * piece_samples;
-    tl_u64 rest = launch.sample_end > begin && piece < TL_CHUNK_SAMPLES / piece_samples
-                      ? launch.sample_end - begin
-                      : 0u;
-    tl_u32 size = rest < piece_samples ? (tl_u32)rest : piece_samples;
-    __global tl_chunk *out = &chunks[((size_t)c * launch.chunk_count + k) * launch.pieces + piece];
-    TL_E(run_chunk)
-    (out, config, &profile, thresholds, launch.seed, launch.stream, TL_SAMPLING, begin, size);
-    out->counts.complete = tl_loops_run(launch.loop_check) == launch.loop_check;
-}
-
-/* The tests' kernels, built into their programs alone (-DTL_TEST_KERNELS, tests/device_test.h):
- * a program's first keeping (host/cl/program_cache.h) compiles every kernel in it. */
-#ifdef TL_TEST_KERNELS
 /* The device's view of the shared structs' layout, for a test to compare with the host's. */
 #define TL_OFFSET(object, field) ((tl_u32)((char *)&(object).field - (char *)&(object)))
 
@@ -153,6 +121,41 @@ __kernel void tl_accumulate_check(__global const tl_real *weights, tl_u32 count,
     }
     tl_lane_totals_write(&totals, out);
 }
+#elif !defined(TL_LOOP_PROBE_ONLY)
+#include "tl_estimators.h"
 
-#endif /* TL_TEST_KERNELS */
-#endif /* TL_CEILING_ONLY, TL_LOOP_PROBE_ONLY */
+#define TL_DRIVER_NAME TL_ESTIMATOR_NAME
+#include "tl_driver.h"
+
+/* Argument order: TL_ARG_* in tl_common.h. */
+__kernel void tl_estimate(__global const tl_config *configs, __global const tl_real *profile_data,
+                          __global const tl_u32 *thresholds, __global tl_chunk *chunks,
+                          tl_launch launch, __global const float *grid)
+{
+    /* Work-group g of dimension 0 holds piece g % pieces of configurations from
+     * (g / pieces) * local size on, one per work-item. */
+    tl_u32 group = (tl_u32)get_group_id(0), width = (tl_u32)get_local_size(0);
+    tl_u32 piece = group % launch.pieces, k = (tl_u32)get_global_id(1);
+    tl_u32 c = group / launch.pieces * width + (tl_u32)get_local_id(0);
+    if (c >= launch.config_count || k >= launch.chunk_count)
+        return;
+    const __global tl_config *config = &configs[launch.config_first + c];
+    tl_profile profile =
+        tl_profile_at(launch.profile_kind, config->knot_count, config->segment_count,
+                      profile_data + config->profile_first, grid);
+    tl_u32 piece_samples = tl_piece_samples(config->max_points, launch.loop_budget);
+    /* Pieces past this configuration's last run no samples: an empty record. */
+    tl_u64 begin =
+        launch.sample_begin + (tl_u64)k * TL_CHUNK_SAMPLES + (tl_u64)piece * piece_samples;
+    tl_u64 rest = launch.sample_end > begin && piece < TL_CHUNK_SAMPLES / piece_samples
+                      ? launch.sample_end - begin
+                      : 0u;
+    tl_u32 size = rest < piece_samples ? (tl_u32)rest : piece_samples;
+    __global tl_chunk *out = &chunks[((size_t)c * launch.chunk_count + k) * launch.pieces + piece];
+    TL_E(run_chunk)
+    (out, config, &profile, thresholds, launch.seed, launch.stream, TL_SAMPLING, begin, size);
+    out->counts.complete = tl_loops_run(launch.loop_check) == launch.loop_check;
+}
+
+
+#endif /* TL_CEILING_ONLY, TL_TEST_KERNELS, TL_LOOP_PROBE_ONLY */

@@ -13,17 +13,15 @@ static inline void test_device(struct cl_target *target)
     cl_choose_device(getenv("TRACKLAB_TEST_DEVICE"), target);
 }
 
-/* The kernel program for these -D switches (rrt as the estimator), with the tests' kernels. */
+/* The tests' kernels for these -D switches (kernels/tracklab.cl: no estimator in it). */
 static inline cl_program test_program(const struct cl_session *session,
                                       const struct cl_target *target, int use_double,
                                       int accumulate, int lanes)
 {
     char options[256];
-    snprintf(
-        options, sizeof options,
-        "-cl-std=CL1.2 -DTL_TEST_KERNELS -DTL_ESTIMATOR_NAME=rrt -DTL_DOUBLE=%d -DTL_ACCUMULATE=%d "
-        "-DTL_LANES=%d -DTL_SAMPLING=0",
-        use_double, accumulate, lanes);
+    snprintf(options, sizeof options,
+             "-cl-std=CL1.2 -DTL_TEST_KERNELS -DTL_DOUBLE=%d -DTL_ACCUMULATE=%d -DTL_LANES=%d",
+             use_double, accumulate, lanes);
     return cl_build(session, target, options, NULL);
 }
 

@@ -23,9 +23,13 @@ void ceiling_measure(struct device_runner *r, int use_double, int repeat, double
     const struct device_kernel *k = &r->kernels[use_double];
     const struct config_class *c = &r->classes[use_double];
     const struct run_definition *run = r->setup->run;
-    /* The estimator's options (lanes, precision, sampling), the ceiling alone. */
-    char options[sizeof k->options + 32];
-    snprintf(options, sizeof options, "%s -DTL_CEILING_ONLY", k->options);
+    /* The ceiling alone, in the estimator's lanes, precision and sums: nothing in it depends
+     * on the estimator or its sampling (the flights are an argument), so that one program
+     * per variant serves the bench of every estimator and a cold cache compiles it once. */
+    char options[160];
+    snprintf(options, sizeof options,
+             "-cl-std=CL1.2 -DTL_CEILING_ONLY -DTL_DOUBLE=%d -DTL_ACCUMULATE=%d -DTL_LANES=%d",
+             use_double, k->variant.accumulate, k->variant.lanes);
     cl_program program = cl_build(&r->session, &r->target, options, NULL);
     cl_int status;
     cl_kernel kernel = clCreateKernel(program, "tl_ceiling", &status);
