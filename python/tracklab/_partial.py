@@ -25,6 +25,7 @@ import numpy as np
 from .errors import InputError
 from .metadata import typed
 from .moments import FIELDS, RECORD_DTYPE, RECORD_DTYPE_CROSSINGS, Moments, fold
+from .profiles import cubic_depth
 from .render import Render, index_columns
 
 MAGIC = b"\x89TLP\r\n\x1a\n"
@@ -114,9 +115,11 @@ def read_partial(path):
     final = _reorder(final, order)
     precision = np.where(index_flags[:, 0 + 1] & 1, 64, 32)[order]
     t = stub.transmittance
-    if rays is not None:  # an image: each pixel's own ray, exactly (mu linear between knots)
+    cubic = header.get("profile_kind") == "cubic"  # an image's rays are all of its kind
+    if rays is not None:  # an image: each pixel's own ray, exactly (linear or cubic pieces)
         rays = [rays[i] for i in order]
-        depth = np.array([float(np.sum(0.5 * (g[1:] + g[:-1]) * np.diff(z)))
+        depth = np.array([cubic_depth(z, g) if cubic else
+                          float(np.sum(0.5 * (g[1:] + g[:-1]) * np.diff(z)))
                           for z, g, _, _, _ in rays])
         t = np.exp(-depth)
     columns, names = _columns(stub, final, precision, t)
@@ -135,7 +138,8 @@ def read_partial(path):
     scale = header.get("profile_scale")
     r = Render(path, "tlp", metadata, columns, order=names, snapshots=snapshots,
                moments=final, knots=knots_zg,
-               profile_scale=float(scale) if isinstance(scale, (int, float)) else None)
+               profile_scale=float(scale) if isinstance(scale, (int, float)) else None,
+               cubic_knots=cubic)
     r.header = {k: v for k, v in header.items() if not k.startswith("meta.")}
     r.rays = rays  # an image's: (z, g, boundaries, majorants, controls) row by row
     return r

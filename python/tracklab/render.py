@@ -94,7 +94,8 @@ class Render:
     """
 
     def __init__(self, path, fmt, metadata, columns, order=None, snapshots=None,
-                 moments=None, knots=None, profile_scale=None, attributes=None):
+                 moments=None, knots=None, profile_scale=None, attributes=None,
+                 cubic_knots=False):
         self.path = path
         self.format = fmt
         self.metadata = metadata
@@ -106,6 +107,7 @@ class Render:
         self._snapshots = snapshots or []  # [(samples, {name: flat array})]
         self.moments = moments  # tlp: tracklab.moments.Moments of the final statistics
         self._knots = knots
+        self._cubic_knots = cubic_knots  # knots: a cubic table's control points
         self._profile_scale = profile_scale
         n = self.shape[0] * self.shape[1]
         for name, values in columns.items():
@@ -281,7 +283,8 @@ class Render:
     def mu(self, z):
         """mu(z) of the render's profile, or None where the file does not define it."""
         f = profile_function(self.profile, float(self.metadata.get("mu_max", 1.0)),
-                             self.profile_knots, self._profile_scale)
+                             self.profile_knots, self._profile_scale,
+                             cubic=self._cubic_knots and self._knots is not None)
         return None if f is None else f(z)
 
     @property

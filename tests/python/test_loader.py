@@ -223,6 +223,31 @@ def t_image_tile():
         assert np.allclose(c.grid(name), t.grid(name), rtol=4 * n * 2.0 ** -52, atol=0), name
 
 
+def t_cubic_image():
+    """A camera's image of trilinear rays, whose knots are cubic tables' control points
+    (header profile_kind cubic): each pixel's T and depth from its pieces' integrals to
+    rounding, and mu(z) of the run's profile (its densest ray) the pieces' cubics, not their
+    control polygon."""
+    stem = WORK / "cubic"
+    testlib.render(TRACKLAB, "--volume", "cloud", "--density-scale", "3", "--camera",
+                   "2.2,0.9,1.6:0.5,0.5,0.5:35", "--size", "8x8", "--majorant-grid", "4",
+                   "--samples", "512", "--csv", f"{stem}.csv", "--partial", f"{stem}.tlp")
+    c, t = tracklab.load(f"{stem}.csv"), tracklab.load(f"{stem}.tlp")
+    assert t.header["profile_kind"] == "cubic", t.header["profile_kind"]
+    n = max(len(z) for z, _, _, _, _ in t.rays)
+    for name in ("T", "depth"):
+        assert np.allclose(c.grid(name), t.grid(name), rtol=4 * n * 2.0 ** -52,
+                           atol=4 * n * 2.0 ** -52), name
+    # The control polygon is no cubic: between a piece's control points mu differs from it.
+    z, g = t.profile_knots
+    middle = 0.5 * (z[0] + z[3])
+    polygon = float(np.interp(middle, z, g))
+    w = (middle - z[0]) / (z[3] - z[0])
+    bernstein = sum(g[k] * [1, 3, 3, 1][k] * w ** k * (1 - w) ** (3 - k) for k in range(4))
+    got = float(t.mu(np.array([middle]))[0]) / t.metadata["profile_scale"]
+    assert abs(got - bernstein) <= 1e-12 * max(1.0, abs(bernstein)), (got, bernstein, polygon)
+
+
 def expect_input_error(path, part):
     try:
         tracklab.load(path)
