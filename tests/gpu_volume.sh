@@ -2,8 +2,8 @@
 # On the first GPU, if there is one: the volume checks of volume_image.sh and grid_lookup.sh
 # on the device's own kernel variants. Every estimator on the built-in cloud's image agrees,
 # pixel by pixel, with its closed forms or the rays' exact transmittance; so do the walks
-# through majorant grids, the grid lookups (dense and as bricks), one lane and the
-# float-float sums of devices without fp64:
+# through majorant grids, the grid lookups (dense and as bricks), a camera's cubic rays, one
+# lane and the float-float sums of devices without fp64:
 #   gpu_volume.sh TRACKLAB CHECK_PLANE [DEVICE]   (exit 77 when no GPU is listed)
 # DEVICE runs the same checks on another device (`cpu` checks this script itself).
 . "$(dirname "$0")/lib.sh"
@@ -43,6 +43,11 @@ check "grid lookups" rrt --lookup grid --size 8x8 --samples 20000
 check "grid lookups" ray-marching --lookup grid --size 8x8 --samples 20000
 TRACKLAB_TEST_MAX_ALLOC=1000000 check "grid lookups in bricks" rrt --lookup grid --size 8x8 \
     --samples 20000
+# A camera's trilinear rays: cubic tables, walked through a majorant grid and looked up in it.
+check "cubic rays" rrt --camera 2.2,0.9,1.6:0.5,0.5,0.5:35 --majorant-grid 8 --size 8x8 \
+    --samples 20000
+check "cubic rays, grid lookups" delta --camera 2.2,0.9,1.6:0.5,0.5,0.5:35 --lookup grid \
+    --size 8x8 --samples 20000
 check "one lane" rrt --lanes 1 --size 8x8 --samples 20000
 check "float-float sums" rrt --accumulate float-float --majorant-grid 16 --size 8x8 \
     --samples 20000
