@@ -142,6 +142,26 @@ then pass; else fail "a volume's calibration: $(cat volume.txt "$cache")"; fi
 if grep -q "(volume model, cache)" ray.txt && grep -q "(profile model, cache)" profile.txt &&
     ! grep -q calibrating ray.txt profile.txt && [ "$(grep -c "	rrt	" "$cache")" = 2 ]
 then pass; else fail "the volume's and the profile's lines: $(cat ray.txt profile.txt "$cache")"; fi
+# Grid lookups (--lookup grid) cost what a trilinear interpolation of voxels costs: a line of
+# their own, calibrated on the same image with grid lookups, used where they are asked for;
+# the table's line stays as it was.
+table_line=$(grep "	rrt	volume	" "$cache")
+"$TRACKLAB" advise --volume cloud --density-scale 4 --ray 0.5,0.5 --lookup grid --estimators rrt \
+    --json grid.json >/dev/null 2>grid.txt
+"$TRACKLAB" advise --volume cloud --density-scale 4 --ray 0.5,0.5 --lookup grid --estimators rrt \
+    >/dev/null 2>grid_again.txt
+if grep -q "calibrating the cost model of rrt for a volume-grid" grid.txt &&
+    grep -qF "(volume-grid model, calibrated on cloud view +z, 16x16 rays at density scale 4 with \
+grid lookups: mubar " grid.txt && grep -q "(volume-grid model, cache)" grid_again.txt &&
+    [ "$(grep -c "	rrt	volume-grid	" "$cache")" = 1 ] &&
+    [ "$(grep "	rrt	volume	" "$cache")" = "$table_line" ] &&
+    "$PYTHON" - grid.json <<'EOF'
+import json, sys
+c = json.load(open(sys.argv[1]))["estimators"][0]["cost_model"]
+assert (c["medium"], c["source"]) == ("volume-grid", "calibrated"), c
+EOF
+then pass; else fail "grid lookups' own line: $(cat grid.txt grid_again.txt "$cache")"; fi
+awk -F'\t' '$3 != "volume-grid"' "$cache" >new.tsv && mv new.tsv "$cache"
 
 # Lines of older builds (four fields, and five with the walk's term, per crossing now) read
 # as a profile's, beside the volume's line; a line with both of the walk's terms reads back

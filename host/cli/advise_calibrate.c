@@ -229,11 +229,13 @@ static void walk_fit(const struct estimator *e, const struct image_timing *one,
 }
 
 /* What calibrate_volume times, for the advice's note. */
-static void describe_volume_calibration(const struct estimator *e, int base, int walk, double x,
-                                        double other, struct calibration *out)
+static void describe_volume_calibration(const struct estimator *e, int base, int walk,
+                                        int grid_lookup, double x, double other,
+                                        struct calibration *out)
 {
-    int length = snprintf(out->timed, sizeof out->timed, "%s view %s, %s rays at density scale %s",
-                          IMAGE.volume, IMAGE.view, IMAGE.size, IMAGE.density_scale);
+    int length = snprintf(out->timed, sizeof out->timed,
+                          "%s view %s, %s rays at density scale %s%s", IMAGE.volume, IMAGE.view,
+                          IMAGE.size, IMAGE.density_scale, grid_lookup ? " with grid lookups" : "");
     if (base)
         length += snprintf(out->timed + length, sizeof out->timed - (size_t)length,
                            ": %s %.4g and %.4g", e->params[e->x_param].name, x, other);
@@ -265,6 +267,7 @@ static void calibrate_volume(const struct parsed_args *args, const struct estima
     int count = 0, at_one = -1, at_other = -1, at_fine = -1;
     build_calibration_image(args, e, "1", NULL, NULL, target, &images[0]);
     double x = images[0].request.run.fixed[e->x_param], other = other_x(e, x);
+    int grid_lookup = images[0].request.run.grid_lookup; /* --lookup, as args give it */
     char other_text[32], cells[16], scale[16];
     snprintf(other_text, sizeof other_text, "%.17g", other);
     snprintf(cells, sizeof cells, "%d", SEGMENT_CELLS);
@@ -283,7 +286,7 @@ static void calibrate_volume(const struct parsed_args *args, const struct estima
                                 e->params[e->x_param].integer ? other_text : NULL, target,
                                 &images[count++]);
     }
-    describe_volume_calibration(e, base, walk, x, other, out);
+    describe_volume_calibration(e, base, walk, grid_lookup, x, other, out);
     time_calibration_images(images, count, e, target, timing);
     if (base) {
         int dear = timing[at_other].timing.lookups > timing[at_one].timing.lookups;
@@ -303,7 +306,7 @@ void advise_calibrate(const struct parsed_args *args, const struct estimator *e,
                       enum cost_medium medium, const struct cl_target *target,
                       const struct cost_model *known, struct calibration *out)
 {
-    if (medium == COST_VOLUME)
+    if (medium != COST_PROFILE) /* the calibration image takes --lookup from args */
         calibrate_volume(args, e, target, known, out);
     else
         calibrate_profile(args, e, target, out);

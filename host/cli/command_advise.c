@@ -940,8 +940,10 @@ int command_advise(int argc, char **argv)
         cl_choose_device(jobs[0].request.device_spec, &target);
     for (int k = 0; k < job_count; k++)
         choose_cost_model(&jobs[k], has_given ? &given : NULL, &target,
-                          volume ? COST_VOLUME : COST_PROFILE, args.value[OPT_RECALIBRATE] != NULL,
-                          jobs[k].grids);
+                          !volume                           ? COST_PROFILE
+                          : jobs[0].request.run.grid_lookup ? COST_VOLUME_GRID
+                                                            : COST_VOLUME,
+                          args.value[OPT_RECALIBRATE] != NULL, jobs[k].grids);
     advise_all(&medium, &budget, &target);
 
     qsort(jobs, (size_t)job_count, sizeof jobs[0], compare_advice);

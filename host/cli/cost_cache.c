@@ -11,7 +11,7 @@
 
 enum { MAX_ENTRIES = 512, KEY_SIZE = 800, NAME_SIZE = 64, MAX_TERMS = 4, MAX_FIELDS = 8 };
 static const char UNMEASURED[] = "-"; /* a term not measured (an estimator off segments) */
-static const char *const MEDIUM_NAMES[] = {"profile", "volume"};
+static const char *const MEDIUM_NAMES[] = {"profile", "volume", "volume-grid"};
 
 struct entry {
     char device[KEY_SIZE], estimator[NAME_SIZE];

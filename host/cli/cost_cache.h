@@ -1,6 +1,7 @@
 /* Cost models kept between runs, per device, estimator and medium kind, in the user's cache
  * directory ($XDG_CACHE_HOME/tracklab/cost-models.tsv, else ~/.cache/...): one line each,
- * device key, estimator, medium kind ("profile" or "volume": what it was calibrated on),
+ * device key, estimator, medium kind ("profile", "volume" or "volume-grid": what it was
+ * calibrated on),
  * seconds per sample, seconds per lookup, seconds per crossing and per placement of the
  * segment walk ("-" where not measured: an estimator that does not run on segments, or a
  * profile's model). Lines of older builds still read: without the medium kind (four or
@@ -21,9 +22,10 @@ const char *cost_cache_path(void);
 const char *cost_cache_device_key(const struct cl_target *target);
 
 /* What a model was calibrated on, and is used for: a profile's plane, or a volume's image
- * (whose kernel costs more per sample and per lookup: many rays, each a table of knots). */
-enum cost_medium { COST_PROFILE, COST_VOLUME };
-/* "profile", "volume": the cache's field. */
+ * (whose kernel costs more per sample and per lookup: many rays, each a table of knots), or
+ * one with grid lookups (--lookup grid: each lookup a trilinear interpolation of voxels). */
+enum cost_medium { COST_PROFILE, COST_VOLUME, COST_VOLUME_GRID };
+/* "profile", "volume", "volume-grid": the cache's field. */
 const char *cost_medium_name(enum cost_medium medium);
 
 /* 1 and *out if the cache has the model, else 0. */

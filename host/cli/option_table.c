@@ -228,10 +228,10 @@ static const struct option_spec fixed_options[OPT_FIXED_COUNT] = {
      "/ 2 or the minorant (default mean); advise searches it, a kind fixes it",
      ON(CMD_RENDER) | ON(CMD_SWEEP) | ON(CMD_ADVISE), NULL},
     {OPT_LOOKUP, "--lookup", 0, "table|grid",
-     "how the kernels look a volume ray's mu up: in its knots (default; exact for the\n"
-     "views' axis-aligned rays) or trilinear in the voxel grid itself, as renderers do;\n"
-     "the closed forms use the knots either way",
-     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_SWEEP), NULL},
+     "how the kernels look a volume ray's mu up: in its exact table (default; linear or\n"
+     "cubic pieces) or by the filter in the voxel grid itself, as renderers do; the closed\n"
+     "forms use the table either way, and advise prices the lookups of the one chosen",
+     ON(CMD_RENDER) | ON(CMD_BENCH) | ON(CMD_SWEEP) | ON(CMD_ADVISE), NULL},
     {OPT_FILTER, "--filter", 0, "trilinear|nearest",
      "how a point's density comes from the voxels: trilinear interpolation (default, as\n"
      "renderers do) or the nearest voxel (constant in each voxel's cube, jumping at its\n"
