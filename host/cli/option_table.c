@@ -73,8 +73,10 @@ static const struct command_spec commands[COMMAND_COUNT] = {
                      "extinction along the ray (a knot on every voxel-centre plane), on z from 0\n"
                      "to 1 across the grid's support, mu scaled by its world length so that the\n"
                      "optical depth is the ray's. 'render --profile FILE.csv --transmittance\n"
-                     "none' then renders the same ray. Views whose rays are not along an index\n"
-                     "axis of the grid (a rotated or sheared transform) are refused."},
+                     "none' then renders the same ray. With trilinear interpolation a ray\n"
+                     "along no index axis of the grid (a camera's, a rotated or sheared grid's)\n"
+                     "is cubic between the planes, which no z,mu table holds: refused (render\n"
+                     "takes it, as an exact cubic table)."},
     [CMD_HELP] = {"help", "[COMMAND] [--man]", "help on a command; --man prints tracklab(1)",
                   "'tracklab help COMMAND' is 'tracklab COMMAND --help'."},
     [CMD_SWEEP] = {"sweep", "--volume V [--view AXIS] [--size WxH] [options]",
