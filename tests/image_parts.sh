@@ -148,6 +148,17 @@ for filter in nearest trilinear; do
         fail "the $filter filter's camera image in parts differs from the one-piece run"
     fi
 done
+# A camera looking along +z: its central ray runs along an index axis, yet it is a cubic
+# table like the image's others (a partial holds rays of one kind), and merges to its rows.
+axis=(render --quiet --volume cloud --density-scale 3 --size 5x5 --majorant-grid 4 --seed 5
+    --camera 0.5,0.5,-1.5:0.5,0.5,0.5:30 --samples 2048)
+if "$TRACKLAB" "${axis[@]}" --csv "$WORK/axis.csv" --partial "$WORK/axis.tlp" &&
+    "$TRACKLAB" merge --quiet "$WORK/axis.tlp" --csv "$WORK/axis_merged.csv" &&
+    same_rows "$WORK/axis_merged.csv" "$WORK/axis.csv"; then
+    pass
+else
+    fail "a camera along an axis: its partial does not merge to its rows"
+fi
 "$TRACKLAB" "${camera[@]/35/36}" --samples 5000 --tile 0:12,4:10 --partial "$WORK/t_d.tlp" ||
     fail "render another camera's part"
 expect_status 2 "does not belong with $WORK/t_a.tlp: another camera (2.2,0.9,1.6:0.5,0.5,0.5:36, \

@@ -25,9 +25,10 @@ int command_profile(int argc, char **argv)
     struct profile profile;
     volume_request_profile(&args, &profile);
     if (profile.kind == TL_PROFILE_CUBIC)
-        tl_usage_error("profile: trilinear mu along this ray is cubic between voxel-centre "
-                       "planes (it runs along no index axis), which no z,mu table holds "
-                       "exactly; render it with --ray U,V, or give --filter nearest");
+        tl_usage_error("profile: trilinear mu along a camera's ray, or one along no index axis, "
+                       "is held as a cubic table (cubic between voxel-centre planes), which no "
+                       "z,mu CSV holds exactly; render it with --ray U,V, or give --filter "
+                       "nearest");
     FILE *file = fopen(output_temp(path), "w");
     if (!file)
         tl_runtime_error("--out %s: cannot write it", text_quoted(path));

@@ -271,8 +271,11 @@ int volume_view_profile(const struct volume *v, const struct volume_view *view, 
     struct volume_ray ray = volume_view_ray(view, u, vv);
     double o[3], d[3];
     volume_ray_to_index(v, &ray, o, d);
+    /* The kind is the view's, the same for every ray of an image (its partial file has one):
+     * a camera's rays are cubic tables even where one runs along an axis, whose cubic is
+     * then linear; an ortho view's rays share one direction. */
     int moving = (d[0] != 0) + (d[1] != 0) + (d[2] != 0);
-    *cubic = moving != 1 && v->filter != VOLUME_NEAREST;
+    *cubic = (view->camera || moving != 1) && v->filter != VOLUME_NEAREST;
     struct cubic_piece *pieces;
     int count = volume_ray_pieces(v, &ray, &pieces);
     double length = volume_view_ray_length(view, &ray);

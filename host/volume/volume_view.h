@@ -45,9 +45,10 @@ double volume_view_ray_length(const struct volume_view *view, const struct volum
  * every optical depth is kept, as knots (z increasing from 0 to 1): for the nearest voxel,
  * linear (constant) between the voxels' faces, with two knots at one z at each jump, along
  * any ray; for trilinear interpolation along an index axis of the grid, linear between the
- * voxel-centre planes; along any other ray (a camera's, a rotated grid's) trilinear mu is
- * cubic between the planes, and the knots are a cubic table's control points (*cubic 1,
- * kernels/tl_profile.h). Returns the knot count; *z and *mu malloc'd. */
+ * voxel-centre planes; along any other ray (a rotated grid's) and along every camera's ray
+ * (so that an image's rays are of one kind) trilinear mu is cubic between the planes, and the
+ * knots are a cubic table's control points (*cubic 1, kernels/tl_profile.h). Returns the knot
+ * count; *z and *mu malloc'd. */
 int volume_view_profile(const struct volume *v, const struct volume_view *view, double u, double vv,
                         double **z, double **mu, int *cubic);
 
