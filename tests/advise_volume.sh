@@ -222,15 +222,18 @@ assert all(math.isfinite(e["efficiency"]) for e in d["estimators"]), d' nearest.
 # Fixed at one cell, the advice's summed variance and lookups are the closed forms of the
 # same render's rays; free, it is at least as efficient as that; --verify renders it, and
 # --mubar, which would give every ray one constant, is refused.
-camera=(--volume cloud --density-scale 4 --camera 0.5,0.5,-1.2:0.5,0.5,0.5:50 --filter nearest
-    --size 4x4)
-if "$TRACKLAB" advise -q "${camera[@]}" --cost-model 10,2,1,1 --estimators rrt --majorant-grid 1 \
-    --majorant-scale 2 --control mean --json camera_fixed.json >/dev/null &&
-    "$TRACKLAB" render -q "${camera[@]}" --majorant-grid 1 --majorant-scale 2 --control mean \
-        --samples 1024 --csv camera.csv &&
-    "$TRACKLAB" advise -q "${camera[@]}" --cost-model 10,2,1,1 --estimators rrt,delta \
-        --json camera_free.json >/dev/null &&
-    python3 -c 'import csv, json, sys
+# camera_advice FILTER: for the nearest voxel's steps and for trilinear rays (cubic tables).
+camera_advice() {
+    local filter=$1
+    camera=(--volume cloud --density-scale 4 --camera 0.5,0.5,-1.2:0.5,0.5,0.5:50
+        --filter "$filter" --size 4x4)
+    if "$TRACKLAB" advise -q "${camera[@]}" --cost-model 10,2,1,1 --estimators rrt \
+        --majorant-grid 1 --majorant-scale 2 --control mean --json camera_fixed.json >/dev/null &&
+        "$TRACKLAB" render -q "${camera[@]}" --majorant-grid 1 --majorant-scale 2 --control mean \
+            --samples 1024 --csv camera.csv &&
+        "$TRACKLAB" advise -q "${camera[@]}" --cost-model 10,2,1,1 --estimators rrt,delta \
+            --json camera_free.json >/dev/null &&
+        python3 -c 'import csv, json, sys
 fixed = json.load(open(sys.argv[1]))["estimators"][0]
 rows = [r for r in csv.DictReader(l for l in open(sys.argv[2]) if l[0] != "#")
         if float(r["depth"]) > 0]
@@ -245,10 +248,13 @@ assert free["rrt"]["efficiency"] >= fixed["efficiency"] * (1 - 1e-9), (free["rrt
 for e in free.values():
     assert e["parameters"]["majorant_grid"] >= 1 and "majorant_scale" in e["parameters"], e
 ' camera_fixed.json camera.csv camera_free.json; then
-    pass
-else
-    fail "advise on a camera's image: $(head -c 600 camera_free.json)"
-fi
+        pass
+    else
+        fail "advise on a camera's image ($filter): $(head -c 600 camera_free.json)"
+    fi
+}
+camera_advice trilinear
+camera_advice nearest # and its camera for the checks below
 if "$TRACKLAB" advise -q "${camera[@]}" --cost-model 10,2,1,1 --estimators rrt,delta \
     --budget 65536 --verify --json camera_verify.json >/dev/null 2>err.txt &&
     python3 "$(dirname "$0")/advise_verified.py" camera_verify.json 2; then
