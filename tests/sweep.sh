@@ -2,8 +2,8 @@
 # tracklab sweep: the table of estimators x majorant grids x controls on a volume's image.
 # Each row's image error and lookups against the closed forms' within 5 of their predicted
 # sd (error_z, lookups_z), its crossings of majorant segments (none on one cell, RRT's the
-# expected ones), with grid lookups too; one best row per estimator (the first of equal
-# ones), the Markdown table, and bad input.
+# expected ones), with grid lookups too, and through a camera (cubic rays); one best row per
+# estimator (the first of equal ones), the Markdown table, and bad input.
 #   sweep.sh TRACKLAB
 . "$(dirname "$0")/lib.sh"
 cd "$WORK" || exit 1
@@ -37,6 +37,23 @@ for name in ("rrt", "delta", "ray-marching"):
     pass
 else
     fail "the sweep's table: $(cat sweep.csv 2>/dev/null)"
+fi
+# A pinhole camera's image of trilinear rays (cubic tables): its rows keep to their closed
+# forms as the view's do.
+if "$TRACKLAB" sweep -q --volume cloud --density-scale 3 --camera 2.2,0.9,1.6:0.5,0.5,0.5:35 \
+    --size 6x6 --samples 4096 --majorant-grid 1,4 --control mean --estimators rrt,delta \
+    --csv camera.csv && python3 -c 'import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [(r["estimator"], r["majorant_grid"]) for r in rows] == [
+    ("rrt", "1"), ("rrt", "4"), ("delta", "1"), ("delta", "4")], rows
+for r in rows:
+    assert int(r["rays"]) == 36 and 0 < int(r["empty_rays"]) < 36, r
+    for z in ("error_z", "lookups_z"):
+        assert math.isfinite(float(r[z])) and abs(float(r[z])) < 5, (r["estimator"], z, r[z])
+' camera.csv; then
+    pass
+else
+    fail "a camera's sweep: $(cat camera.csv 2>/dev/null)"
 fi
 
 # Equal rows (the cloud's minorant is 0, so control min is none): one best, the first.
