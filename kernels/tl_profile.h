@@ -119,50 +119,45 @@ TL_DEFINE_SHAPE(tl_shape_lanes, tl_vreal, tl_real, TL_EXP, TL_COS)
 TL_DEFINE_SHAPE(tl_shape_double, double, double, exp, cos)
 #endif
 
-/* g at z in the knot interval [z_lo, z_lo+1]: lo the largest index below the last with
- * z_lo <= z. Knots evenly spaced (a volume ray's, a sampled curve's) give it at once from
- * z (n - 1); where that guess is off (rounding at a knot, uneven knots) a binary search
- * finds the same interval, so the value never depends on which way found it. */
-TL_FUNC tl_real tl_table_eval(const tl_profile *p, tl_real z)
+/* The first knot of the span of `stride` knot intervals that holds z: a linear table's
+ * interval (stride 1) or a cubic table's piece (stride 3), the last one up to 1. Knots evenly
+ * spaced (a volume ray's, a sampled curve's) give it at once from z; where that guess is off
+ * (rounding at a knot, uneven knots) a binary search finds the same span, so the value never
+ * depends on which way found it. */
+TL_FUNC tl_u32 tl_table_span(const tl_profile *p, tl_real z, tl_u32 stride)
 {
-    tl_u32 last = p->knot_count - 2u;
-    tl_real spot = z * (tl_real)(p->knot_count - 1u);
+    tl_u32 spans = (p->knot_count - 1u) / stride, last = spans - 1u;
+    tl_real spot = z * (tl_real)spans;
     tl_u32 guess = spot >= (tl_real)last ? last : spot > (tl_real)0 ? (tl_u32)spot : 0u;
-    tl_u32 lo = 0, hi = p->knot_count - 1;
-    if (p->knot_z[guess] <= z && (guess == last || z < p->knot_z[guess + 1u]))
+    tl_u32 lo = 0, hi = spans;
+    if (p->knot_z[stride * guess] <= z && (guess == last || z < p->knot_z[stride * (guess + 1u)]))
         lo = hi = guess; /* skips the search */
     while (hi - lo > 1) {
         tl_u32 mid = (lo + hi) / 2;
-        if (p->knot_z[mid] <= z)
+        if (p->knot_z[stride * mid] <= z)
             lo = mid;
         else
             hi = mid;
     }
+    return stride * lo;
+}
+
+/* g at z of a linear table, between the knots of its interval. */
+TL_FUNC tl_real tl_table_eval(const tl_profile *p, tl_real z)
+{
+    tl_u32 lo = tl_table_span(p, z, 1u);
     tl_real z0 = p->knot_z[lo], z1 = p->knot_z[lo + 1];
     tl_real t = (z - z0) / (z1 - z0);
     return p->knot_g[lo] + t * (p->knot_g[lo + 1] - p->knot_g[lo]);
 }
 
-/* g at z of a cubic table: the piece j with z_3j <= z < z_3j+3 (the last piece up to 1),
- * found as tl_table_eval finds an interval, in Bernstein form with w = (z - z_3j) /
- * (z_3j+3 - z_3j): every term is non-negative where the control points are. */
+/* g at z of a cubic table: its piece in Bernstein form with w = (z - z_3j) / (z_3j+3 -
+ * z_3j), every term non-negative where the control points are. */
 TL_FUNC tl_real tl_cubic_eval(const tl_profile *p, tl_real z)
 {
-    tl_u32 pieces = (p->knot_count - 1u) / 3u, last = pieces - 1u;
-    tl_real spot = z * (tl_real)pieces;
-    tl_u32 guess = spot >= (tl_real)last ? last : spot > (tl_real)0 ? (tl_u32)spot : 0u;
-    tl_u32 lo = 0, hi = pieces;
-    if (p->knot_z[3u * guess] <= z && (guess == last || z < p->knot_z[3u * guess + 3u]))
-        lo = hi = guess;
-    while (hi - lo > 1) {
-        tl_u32 mid = (lo + hi) / 2;
-        if (p->knot_z[3u * mid] <= z)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    TL_GLOBAL const tl_real *b = p->knot_g + 3u * lo;
-    tl_real z0 = p->knot_z[3u * lo], w = (z - z0) / (p->knot_z[3u * lo + 3u] - z0);
+    tl_u32 first = tl_table_span(p, z, 3u);
+    TL_GLOBAL const tl_real *b = p->knot_g + first;
+    tl_real z0 = p->knot_z[first], w = (z - z0) / (p->knot_z[first + 3u] - z0);
     tl_real v = (tl_real)1 - w;
     return v * v * (v * b[0] + (tl_real)3 * w * b[1]) + w * w * ((tl_real)3 * v * b[2] + w * b[3]);
 }

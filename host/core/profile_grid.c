@@ -104,9 +104,12 @@ static double shape_before(const struct profile *p, double z, double g)
  * closed forms' search for break crossings relies on, as it does for linear tables). */
 static void add_table_panels(const struct profile *p, double *edges, int *count)
 {
+    double turns[2];
+    int turning = 0; /* the turns of the cubic piece that holds interval i */
     for (int i = 0; i + 1 < p->knot_count; i++) {
-        double a = p->knot_z[i], b = p->knot_z[i + 1], turns[2];
-        int turning = p->kind == TL_PROFILE_CUBIC ? profile_piece_turns(p, i / 3, turns) : 0;
+        double a = p->knot_z[i], b = p->knot_z[i + 1];
+        if (p->kind == TL_PROFILE_CUBIC && i % 3 == 0)
+            turning = profile_piece_turns(p, i / 3, turns);
         for (int t = 0; t < turning; t++)
             if (turns[t] > a && turns[t] < b) {
                 add_panels(edges, count, a, turns[t]);
