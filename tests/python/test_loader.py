@@ -236,16 +236,20 @@ def t_cubic_image():
     assert t.header["profile_kind"] == "cubic", t.header["profile_kind"]
     n = max(len(z) for z, _, _, _, _ in t.rays)
     for name in ("T", "depth"):
-        assert np.allclose(c.grid(name), t.grid(name), rtol=4 * n * 2.0 ** -52,
-                           atol=4 * n * 2.0 ** -52), name
-    # The control polygon is no cubic: between a piece's control points mu differs from it.
+        assert np.allclose(c.grid(name), t.grid(name), rtol=4 * n * 2.0 ** -52, atol=0), name
+    # The control polygon is no cubic: in the piece farthest from a line (its inner control
+    # points off the chord's thirds) mu at the middle differs from the polygon's.
     z, g = t.profile_knots
-    middle = 0.5 * (z[0] + z[3])
-    polygon = float(np.interp(middle, z, g))
-    w = (middle - z[0]) / (z[3] - z[0])
-    bernstein = sum(g[k] * [1, 3, 3, 1][k] * w ** k * (1 - w) ** (3 - k) for k in range(4))
+    bend = [abs(g[3 * j + 1] - (2 * g[3 * j] + g[3 * j + 3]) / 3) +
+            abs(g[3 * j + 2] - (g[3 * j] + 2 * g[3 * j + 3]) / 3) for j in range(len(z) // 3)]
+    j = int(np.argmax(bend))
+    zj, gj = z[3 * j:3 * j + 4], g[3 * j:3 * j + 4]
+    middle = 0.5 * (zj[0] + zj[3])
+    polygon = float(np.interp(middle, zj, gj))
+    bernstein = 0.125 * (gj[0] + 3 * gj[1] + 3 * gj[2] + gj[3])  # w = 1/2
     got = float(t.mu(np.array([middle]))[0]) / t.metadata["profile_scale"]
-    assert abs(got - bernstein) <= 1e-12 * max(1.0, abs(bernstein)), (got, bernstein, polygon)
+    assert abs(got - bernstein) <= 1e-12 * abs(bernstein), (got, bernstein)
+    assert abs(polygon - bernstein) > 1e-6 * abs(bernstein), (polygon, bernstein)
 
 
 def expect_input_error(path, part):
